@@ -1,0 +1,41 @@
+<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd" schematypens="http://www.w3.org/2001/XMLSchema"?>
+<package format="3">
+  <name>swarm_rl</name>
+  <version>0.1.0</version>
+  <description>
+    Modular reinforcement learning for cooperative robot swarms: a pymunk world
+    simulator (ROS package sim_world, executable arena) and the per-robot
+    controller with eight per-sensor learners and their council (ROS package
+    swarm_rl, executable controller). One ament_python distribution installs both.
+  </description>
+  <maintainer email="maintainers@swarm-rl.example.org">swarm_rl maintainers</maintainer>
+  <license>Apache-2.0</license>
+
+  <buildtool_depend>ament_python</buildtool_depend>
+
+  <exec_depend>rclpy</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>swarm_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-pydantic</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <!-- pymunk 7.4 (its pymunk.batch module), rosbags, pyarrow, dask, tqdm and, for
+       the tests, mcap-ros2-support have no rosdep keys at the versions needed:
+       on a ROS install they come from PyPI, `pip install -r requirements-ros.txt`
+       (README, "On a ROS 2 install"). -->
+
+  <test_depend>python3-pytest</test_depend>
+
+  <export>
+    <build_type>ament_python</build_type>
+  </export>
+</package>

@@ -1,0 +1,48 @@
+"""Installs the two ROS 2 Python packages of this project, `sim_world` and `swarm_rl`.
+
+One distribution holds both, since the experiments need the world and the robot
+in one process. Each package gets what `ros2 run` and `ros2 pkg` look for: an
+ament index marker in share/ament_index/resource_index/packages/, its
+package.xml in share/<pkg>/, and its executables in lib/<pkg>/ (shipped as
+data files, because pip ignores setup.cfg's install_scripts).
+"""
+
+from pathlib import Path
+
+from setuptools import find_packages, setup
+
+ROS_PACKAGES = ("sim_world", "swarm_rl")
+HERE = Path(__file__).parent
+
+
+def _files(pattern: str) -> list[str]:
+    return sorted(str(p.relative_to(HERE)) for p in HERE.glob(pattern) if p.is_file())
+
+
+def _data_files() -> list[tuple[str, list[str]]]:
+    files = [
+        ("share/ament_index/resource_index/packages", [f"resource/{p}" for p in ROS_PACKAGES])
+    ]
+    for pkg in ROS_PACKAGES:
+        files.append((f"share/{pkg}", ["package.xml"]))
+        files.append((f"lib/{pkg}", _files(f"resource/lib/{pkg}/*")))
+    files.append(("share/swarm_rl/config", _files("config/*.yaml")))
+    files.append(("share/swarm_rl/launch", _files("launch_scripts/*.launch.py")))
+    return [(dest, srcs) for dest, srcs in files if srcs]
+
+
+setup(
+    name="swarm_rl",
+    version="0.1.0",
+    description="Modular reinforcement learning for cooperative robot swarms (ROS 2)",
+    license="Apache-2.0",
+    python_requires=">=3.10",
+    packages=find_packages(include=["sim_world", "sim_world.*", "swarm_rl", "swarm_rl.*"]),
+    package_data={"sim_world": ["py.typed"], "swarm_rl": ["py.typed"]},
+    data_files=_data_files(),
+    install_requires=["numpy", "pyyaml", "pymunk", "pydantic"],
+    zip_safe=True,
+    maintainer="swarm_rl maintainers",
+    maintainer_email="maintainers@swarm-rl.example.org",
+    tests_require=["pytest"],
+)

@@ -1,0 +1,1 @@
+"""The foraging world: arenas, pymunk physics, Krembot sensors, pucks (no rclpy here)."""

@@ -1,0 +1,190 @@
+"""Typed, frozen configuration loaded from YAML: one source of truth for every setting.
+
+Each group of settings is a `Config` subclass (a frozen pydantic model with a
+docstring per field). Loading is strict:
+
+- an unknown key is an error (no silent default for a typo);
+- a value of the wrong type is an error (``"0.3"`` is not a number, ``1.5`` is
+  not an integer, ``true`` is not a number);
+- a value outside the field's range is an error;
+
+and every error names the file and the dotted key. The same field tree
+generates command-line flags and ROS parameters (`fields`, `with_overrides`),
+so no setting is declared twice.
+
+This module is shared by `sim_world` and `swarm_rl` and imports neither.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, TypeVar, get_args, get_origin
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+__all__ = [
+    "Config",
+    "ConfigError",
+    "FieldInfo",
+    "add_arguments",
+    "fields",
+    "from_mapping",
+    "load",
+    "overrides_from_arguments",
+    "with_overrides",
+]
+
+C = TypeVar("C", bound="Config")
+
+
+class Config(BaseModel):
+    """Base of every configuration group: frozen, strict, unknown keys rejected."""
+
+    model_config = ConfigDict(
+        extra="forbid", strict=True, frozen=True, use_attribute_docstrings=True
+    )
+
+
+class ConfigError(ValueError):
+    """A configuration file or value is invalid; the message names the source and key."""
+
+
+def _tuples(value: Any) -> Any:
+    # YAML gives lists; configuration sequences are tuples so that configs stay
+    # hashable and immutable.
+    if isinstance(value, list):
+        return tuple(_tuples(v) for v in value)
+    if isinstance(value, dict):
+        return {k: _tuples(v) for k, v in value.items()}
+    return value
+
+
+def _describe(error: ValidationError, source: str) -> str:
+    lines = []
+    for item in error.errors():
+        key = ".".join(str(part) for part in item["loc"]) or "<top level>"
+        got = item.get("input")
+        shown = "" if isinstance(got, dict) else f" (got {got!r})"
+        lines.append(f"{source}: {key}: {item['msg']}{shown}")
+    return "\n".join(lines)
+
+
+def from_mapping(cls: type[C], data: Mapping[str, Any] | None, source: str = "<mapping>") -> C:
+    """Validate a plain mapping (as YAML gives) into `cls`; `source` names it in errors."""
+    if data is None:
+        data = {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{source}: expected a mapping of settings, got {type(data).__name__}")
+    try:
+        return cls.model_validate(_tuples(dict(data)))
+    except ValidationError as error:
+        raise ConfigError(_describe(error, source)) from None
+
+
+def load(cls: type[C], path: str | os.PathLike[str], section: str | None = None) -> C:
+    """Load `cls` from a YAML file, or from its top-level key `section`."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as error:
+        raise ConfigError(f"{path}: cannot read: {error.strerror}") from None
+    except yaml.YAMLError as error:
+        raise ConfigError(f"{path}: not valid YAML: {error}") from None
+    if section is not None:
+        if not isinstance(data, Mapping) or section not in data:
+            raise ConfigError(f"{path}: no top-level key {section!r}")
+        data = data[section]
+        return from_mapping(cls, data, f"{path} [{section}]")
+    return from_mapping(cls, data, str(path))
+
+
+@dataclass(frozen=True)
+class FieldInfo:
+    """One leaf setting of a configuration tree."""
+
+    name: str
+    """Dotted key, e.g. ``sensor.range_max``."""
+    annotation: Any
+    """The field's type (float, int, bool, str, a Literal, a tuple type)."""
+    default: Any
+    """The value in the given configuration instance."""
+    description: str
+    """The field's docstring."""
+
+
+def fields(config: Config, prefix: str = "") -> Iterator[FieldInfo]:
+    """Every leaf setting of `config`, depth first, in declaration order."""
+    for name, info in type(config).model_fields.items():
+        value = getattr(config, name)
+        key = f"{prefix}{name}"
+        if isinstance(value, Config):
+            yield from fields(value, key + ".")
+        else:
+            yield FieldInfo(key, info.annotation, value, (info.description or "").strip())
+
+
+def with_overrides(config: C, overrides: Mapping[str, Any], source: str = "overrides") -> C:
+    """A copy of `config` with dotted keys replaced, validated like a file."""
+    data = config.model_dump()
+    for key, value in overrides.items():
+        node = data
+        parts = key.split(".")
+        for part in parts[:-1]:
+            if not isinstance(node.get(part), dict):
+                raise ConfigError(f"{source}: {key}: no such setting")
+            node = node[part]
+        if parts[-1] not in node or isinstance(node[parts[-1]], dict):
+            raise ConfigError(f"{source}: {key}: no such setting")
+        node[parts[-1]] = value
+    return from_mapping(type(config), data, source)
+
+
+def _boolean(text: str) -> bool:
+    words = {"true": True, "false": False, "1": True, "0": False}
+    if text.lower() not in words:
+        raise ValueError(f"not a boolean: {text!r}")
+    return words[text.lower()]
+
+
+def _parser_for(annotation: Any) -> Any:
+    origin = get_origin(annotation)
+    if annotation is bool:
+        return _boolean
+    if annotation in (int, float, str):
+        return annotation
+    if origin is not None and get_args(annotation):
+        args = get_args(annotation)
+        if origin is tuple:
+            inner = _parser_for(args[0])
+            return lambda text: tuple(inner(part) for part in text.split(","))
+        return type(args[0])  # Literal[...] of one type
+    return str
+
+
+def add_arguments(parser: argparse.ArgumentParser, config: Config, prefix: str = "") -> None:
+    """Add one ``--dotted.key`` flag per leaf setting of `config` (default: unchanged)."""
+    group = parser.add_argument_group(f"{prefix or 'settings'} (from the configuration)")
+    for info in fields(config):
+        group.add_argument(
+            f"--{prefix}{info.name}",
+            dest=f"cfg:{prefix}{info.name}",
+            type=_parser_for(info.annotation),
+            default=None,
+            metavar=type(info.default).__name__.upper(),
+            help=f"{info.description} [default: {info.default}]",
+        )
+
+
+def overrides_from_arguments(namespace: argparse.Namespace, prefix: str = "") -> dict[str, Any]:
+    """The settings given on the command line, as dotted keys for `with_overrides`."""
+    head = f"cfg:{prefix}"
+    return {
+        key[len(head) :]: value
+        for key, value in vars(namespace).items()
+        if key.startswith(head) and value is not None
+    }

@@ -1,0 +1,108 @@
+"""Packaging: ament index lookups as `ros2 run` does them, package.xml, the core boundary."""
+
+from __future__ import annotations
+
+import ast
+import os
+import stat
+import sys
+from pathlib import Path
+
+import pytest
+from catkin_pkg.package import parse_package
+
+ROOT = Path(__file__).resolve().parent.parent
+ROS_PACKAGES = ("sim_world", "swarm_rl")
+
+
+@pytest.fixture(autouse=True)
+def ament_prefix(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The venv is the ament prefix; `ros2 run` finds packages through this variable.
+    monkeypatch.setenv("AMENT_PREFIX_PATH", sys.prefix)
+
+
+@pytest.mark.parametrize("package", [*ROS_PACKAGES, "swarm_msgs"])
+def test_package_is_in_the_ament_index(package: str) -> None:
+    from ament_index_python.packages import get_package_prefix, get_package_share_directory
+
+    assert Path(get_package_prefix(package)) == Path(sys.prefix)
+    share = Path(get_package_share_directory(package))
+    assert parse_package(share / "package.xml").package_format == 3
+
+
+@pytest.mark.parametrize("package", ROS_PACKAGES)
+def test_every_shipped_executable_resolves_like_ros2_run(package: str) -> None:
+    # ros2 run <pkg> <exe> executes <prefix of pkg>/lib/<pkg>/<exe>.
+    from ament_index_python.packages import get_package_prefix
+
+    shipped = sorted(p.name for p in (ROOT / "resource" / "lib" / package).iterdir())
+    installed = Path(get_package_prefix(package), "lib", package)
+    for name in shipped:
+        path = installed / name
+        assert path.is_file(), f"{package}/{name} is not installed at {path}"
+        assert path.stat().st_mode & stat.S_IXUSR, f"{path} is not executable"
+        assert path.read_text() == (ROOT / "resource" / "lib" / package / name).read_text()
+
+
+def test_package_xml_is_valid_format_3() -> None:
+    package = parse_package(ROOT / "package.xml")
+    package.validate()
+    assert package.package_format == 3
+    assert package.get_build_type() == "ament_python"
+    interfaces = parse_package(ROOT / "msg_defs" / "package.xml")
+    interfaces.validate()
+    assert interfaces.get_build_type() == "ament_cmake"
+    assert interfaces.name == "swarm_msgs"
+
+
+def _imported_roots(directory: Path) -> set[str]:
+    return set().union(*(_imported_roots_of_file(p) for p in directory.rglob("*.py")))
+
+
+def test_package_xml_declares_every_ros_package_the_code_imports() -> None:
+    from ament_index_python.packages import get_packages_with_prefixes
+
+    ros_packages = set(get_packages_with_prefixes()) - set(ROS_PACKAGES)
+    imported = (_imported_roots(ROOT / "sim_world") | _imported_roots(ROOT / "swarm_rl")) & (
+        ros_packages
+    )
+    declared = {d.name for d in parse_package(ROOT / "package.xml").exec_depends}
+    assert imported <= declared, f"imported but not in package.xml: {imported - declared}"
+
+
+@pytest.mark.parametrize("core", ROS_PACKAGES)
+def test_cores_never_import_ros(core: str) -> None:
+    # The world and robot cores stay free of rclpy and message types; only their
+    # ros/ adapters may import them.
+    from ament_index_python.packages import get_packages_with_prefixes
+
+    ros = set(get_packages_with_prefixes()) - set(ROS_PACKAGES)
+    for path in (ROOT / core).rglob("*.py"):
+        if "ros" in path.relative_to(ROOT / core).parts[:-1]:
+            continue
+        found = _imported_roots_of_file(path) & ros
+        assert not found, f"{path.relative_to(ROOT)} imports {sorted(found)}"
+
+
+def _imported_roots_of_file(path: Path) -> set[str]:
+    roots: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            roots.update(alias.name.split(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            roots.add(node.module.split(".")[0])
+    return roots
+
+
+def test_core_boundary_check_would_catch_an_import(tmp_path: Path) -> None:
+    bad = tmp_path / "core.py"
+    bad.write_text("import rclpy\nfrom sensor_msgs.msg import LaserScan\n")
+    assert _imported_roots_of_file(bad) == {"rclpy", "sensor_msgs"}
+
+
+def test_setup_registers_both_ros_packages() -> None:
+    markers = Path(sys.prefix, "share", "ament_index", "resource_index", "packages")
+    for package in ROS_PACKAGES:
+        assert (markers / package).is_file()
+        assert (ROOT / "resource" / package).is_file()
+    assert os.access(ROOT / "tools" / "setup.sh", os.X_OK)

@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# One-command set-up on a fresh Debian 12 machine (Python 3.11):
+#   1. system packages the build needs (python3-venv, headers, a C/C++
+#      compiler), installed with apt-get only when missing;
+#   2. a virtual environment (.venv, or $SWARM_VENV) with the exact versions
+#      of requirements.lock: ROS 2 Kilted wheels, pymunk, numpy, ...;
+#   3. the interface package msg_defs/ (swarm_msgs) generated and built into
+#      that venv;
+#   4. this project installed into it, with its ament index
+#      markers and ros2-run executables.
+# Each step remembers a hash of its inputs and is skipped when they did not
+# change, so a second run takes seconds. Safe to re-run at any time.
+set -euo pipefail
+
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+venv=${SWARM_VENV:-$root/.venv}
+python=${PYTHON:-python3}
+stamps=$venv/.swarm-setup
+say() { printf '[setup] %s\n' "$*"; }
+
+# ---- 1. system prerequisites -------------------------------------------------
+missing=()
+command -v "$python" >/dev/null || missing+=(python3)
+if command -v "$python" >/dev/null; then
+    "$python" -c 'import sys; sys.exit(sys.version_info[:2] < (3, 10))' ||
+        { echo "[setup] $python is $("$python" --version); Python >= 3.10 is needed" >&2; exit 1; }
+    "$python" -c 'import ensurepip, venv' 2>/dev/null || missing+=(python3-venv)
+    "$python" -c 'import os, sysconfig, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' ||
+        missing+=(python3-dev)
+fi
+command -v ip >/dev/null || missing+=(iproute2)   # tools/test.sh: loopback-only namespace
+for tool in cc c++ make; do
+    command -v "$tool" >/dev/null || { missing+=(build-essential); break; }
+done
+if ((${#missing[@]})); then
+    if [[ $(id -u) -eq 0 ]] && command -v apt-get >/dev/null; then
+        say "installing system packages: ${missing[*]}"
+        export DEBIAN_FRONTEND=noninteractive
+        apt-get update -qq
+        apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+    else
+        echo "[setup] missing system packages: ${missing[*]}" >&2
+        echo "[setup] install them (e.g. sudo apt-get install ${missing[*]}) and re-run" >&2
+        exit 1
+    fi
+fi
+
+# ---- 2. the venv and its pinned packages -------------------------------------
+if [[ ! -x $venv/bin/python ]]; then
+    say "creating $venv"
+    "$python" -m venv "$venv"
+fi
+mkdir -p "$stamps"
+vpy=$venv/bin/python
+export PATH=$venv/bin:$PATH
+
+digest() { cat "$@" | sha256sum | cut -d' ' -f1; }
+fresh() { [[ -f $stamps/$1 && $(cat "$stamps/$1") == "$2" ]]; }
+
+req_hash=$(digest "$root/requirements.lock" "$root/tools/fix_rosidl_cmake.py")
+if fresh requirements "$req_hash"; then
+    say "python packages up to date"
+else
+    say "installing python packages from requirements.lock"
+    "$vpy" -m pip install --quiet --disable-pip-version-check -r "$root/requirements.lock" \
+        2> >(grep -v "^WARNING: Location 'file:" >&2)
+    "$vpy" "$root/tools/fix_rosidl_cmake.py" "$venv"
+    echo "$req_hash" > "$stamps/requirements"
+    rm -f "$stamps/interfaces"   # rebuilt against the new wheels
+fi
+
+# ---- 3. the interface package ------------------------------------------------
+msg_hash=$(digest "$stamps/requirements" "$root"/msg_defs/package.xml \
+    "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/msg/*.msg)
+if fresh interfaces "$msg_hash" && "$vpy" -c 'import swarm_msgs.msg' 2>/dev/null; then
+    say "interface package swarm_msgs up to date"
+else
+    say "building interface package swarm_msgs (msg_defs/)"
+    build=$root/build/msg_defs
+    rm -rf "$build"
+    log=$root/build/msg_defs.log
+    mkdir -p "$build"
+    if ! AMENT_PREFIX_PATH=$venv cmake -S "$root/msg_defs" -B "$build" \
+        -DCMAKE_PREFIX_PATH="$venv" -DCMAKE_INSTALL_PREFIX="$venv" \
+        -DPython3_EXECUTABLE="$vpy" -DBUILD_TESTING=OFF >"$log" 2>&1 ||
+       ! AMENT_PREFIX_PATH=$venv cmake --build "$build" -j "$(nproc)" >>"$log" 2>&1 ||
+       ! cmake --install "$build" >>"$log" 2>&1; then
+        tail -n 40 "$log" >&2
+        echo "[setup] building msg_defs failed; full log: $log" >&2
+        exit 1
+    fi
+    "$vpy" -c 'import swarm_msgs.msg'
+    echo "$msg_hash" > "$stamps/interfaces"
+fi
+
+# ---- 4. the project ----------------------------------------------------------
+# A regular (not editable) install: setuptools' editable mode skips data_files,
+# which carry the ament index markers and the ros2-run executables.
+# tools/test.sh re-runs this script, so the installed copy follows the sources.
+project_files() {
+    (cd "$root" && find setup.py setup.cfg package.xml resource config launch_scripts \
+        sim_world swarm_rl -type f ! -name '*.pyc' ! -path '*/__pycache__/*' 2>/dev/null | sort)
+}
+proj_hash=$( { cat "$stamps/requirements"; project_files | (cd "$root" && xargs sha256sum); } |
+    sha256sum | cut -d' ' -f1)
+if fresh project "$proj_hash"; then
+    say "project up to date"
+else
+    say "installing the project"
+    "$vpy" -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation \
+        --force-reinstall "$root" 2> >(grep -v "^WARNING: Location 'file:" >&2)
+    rm -rf "$root/build/lib" "$root/build/bdist."* "$root"/*.egg-info
+    echo "$proj_hash" > "$stamps/project"
+fi
+say "done: activate with 'source ${venv/#$root\//}/bin/activate'; run the tests with tools/test.sh"
