@@ -35,7 +35,7 @@ def test_every_shipped_executable_resolves_like_ros2_run(package: str) -> None:
     # ros2 run <pkg> <exe> executes <prefix of pkg>/lib/<pkg>/<exe>.
     from ament_index_python.packages import get_package_prefix
 
-    shipped = sorted(p.name for p in (ROOT / "resource" / "lib" / package).iterdir())
+    shipped = sorted(p.name for p in (ROOT / "resource" / "lib" / package).glob("*"))
     installed = Path(get_package_prefix(package), "lib", package)
     for name in shipped:
         path = installed / name
