@@ -98,8 +98,11 @@ fi
 # which carry the ament index markers and the ros2-run executables.
 # tools/test.sh re-runs this script, so the installed copy follows the sources.
 project_files() {
-    (cd "$root" && find setup.py setup.cfg package.xml resource config launch_scripts \
-        sim_world swarm_rl -type f ! -name '*.pyc' ! -path '*/__pycache__/*' 2>/dev/null | sort)
+    local paths=() path
+    for path in setup.py setup.cfg package.xml resource config launch_scripts sim_world swarm_rl; do
+        [[ -e $root/$path ]] && paths+=("$path")
+    done
+    (cd "$root" && find "${paths[@]}" -type f ! -name '*.pyc' ! -path '*/__pycache__/*' | sort)
 }
 proj_hash=$( { cat "$stamps/requirements"; project_files | (cd "$root" && xargs sha256sum); } |
     sha256sum | cut -d' ' -f1)
