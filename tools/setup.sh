@@ -66,12 +66,12 @@ else
         2> >(grep -v "^WARNING: Location 'file:" >&2)
     "$vpy" "$root/tools/fix_rosidl_cmake.py" "$venv"
     echo "$req_hash" > "$stamps/requirements"
-    rm -f "$stamps/interfaces"   # rebuilt against the new wheels
 fi
 
 # ---- 3. the interface package ------------------------------------------------
-msg_hash=$(digest "$stamps/requirements" "$root"/msg_defs/package.xml \
-    "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/msg/*.msg)
+# Rebuilt when the messages or the ROS wheels they build against change.
+msg_hash=$(digest <(grep '^ros-' "$root/requirements.lock") "$root/tools/fix_rosidl_cmake.py" \
+    "$root"/msg_defs/package.xml "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/msg/*.msg)
 if fresh interfaces "$msg_hash" && "$vpy" -c 'import swarm_msgs.msg' 2>/dev/null; then
     say "interface package swarm_msgs up to date"
 else
