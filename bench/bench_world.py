@@ -1,0 +1,146 @@
+"""Robot-steps per second of the world core (robots x ticks / wall second).
+
+Cases: one world of N = 4, 16, 36, 100 robots, and 20 worlds of 36 robots
+stepped as one `WorldBatch`. The controller is a trivial random walk (top
+speed, a new random turn rate for a tenth of the robots each tick); its cost
+is included. Each case runs `--repeats` times after a warm-up; the best and
+the median are printed, with the machine, the load and the command line.
+
+    python bench/bench_world.py [--arena arena1] [--ticks 2000] [--repeats 3] [--threads 1]
+                                [--substeps N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import shlex
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pymunk
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout first
+
+from sim_world import Command, WorldBatch, load_world_config
+from sim_world.configio import with_overrides
+from sim_world.physics import Arena
+from sim_world.placement import start_poses
+from sim_world.seeding import world_rng
+
+TARGETS = {(1, 36): 150_000, (20, 36): 350_000}  # robot-steps/s on the 2-core machine
+
+
+def machine() -> str:
+    """CPU model, cores, Python, numpy and pymunk versions, and the load now."""
+    model = "unknown CPU"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
+    return (
+        f"{model}; {os.cpu_count()} cores; Python {platform.python_version()}; "
+        f"numpy {np.__version__}; pymunk {pymunk.version}; load average {load}"
+    )
+
+
+def run_case(config, robots: int, worlds: int, ticks: int, seed: int) -> tuple[float, float]:
+    """Wall and CPU seconds for `ticks` ticks of `worlds` worlds of `robots` robots."""
+    batch = WorldBatch(config, robots, worlds)
+    batch.reset(seeds=[seed + w for w in range(worlds)])
+    rows = robots * worlds
+    rng = np.random.default_rng(seed)
+    speed = np.full(rows, config.robot.max_linear)
+    led = np.ones(rows, dtype=np.uint8)
+    turn = np.zeros(rows)
+    start, cpu = time.perf_counter(), time.process_time()
+    for _ in range(ticks):
+        change = rng.random(rows) < 0.1
+        turn = np.where(change, rng.uniform(-2.0, 2.0, rows), turn)
+        batch.step(Command(speed, turn, led))
+    return time.perf_counter() - start, time.process_time() - cpu
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--arena", default="arena1", help="arena name in world.yaml")
+    parser.add_argument("--ticks", type=int, default=2000, help="ticks per single-world run")
+    parser.add_argument("--batch-ticks", type=int, default=300, help="ticks per batched run")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs per case")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--threads", type=int, default=1, help="physics.threads for the batched case"
+    )
+    parser.add_argument(
+        "--substeps", type=int, help="override physics.substeps (default: the YAML's)"
+    )
+    args = parser.parse_args(argv)
+    if min(args.ticks, args.batch_ticks, args.repeats) < 1:
+        parser.error("--ticks, --batch-ticks and --repeats must be positive")
+    config = load_world_config(arena=args.arena)
+    if args.substeps is not None:
+        config = with_overrides(config, {"physics.substeps": args.substeps}, "--substeps")
+    batched = with_overrides(config, {"physics.threads": args.threads}, "--threads")
+    print("command:", shlex.join([sys.executable, *sys.argv]))
+    print("machine:", machine())
+    try:
+        head = subprocess.run(["uptime"], capture_output=True, text=True, check=False)
+        print("uptime:", head.stdout.strip())
+    except OSError:
+        pass
+    print(
+        f"arena {args.arena}, physics substeps {config.physics.substeps}, dt {config.dt} s, "
+        f"batched case with physics.threads {args.threads}"
+    )
+    print("robot-steps per wall second (best and median of the repeats), per CPU second (best)")
+    print(
+        f"{'worlds':>6} {'robots':>6} {'ticks':>6} {'best/s':>10} {'median/s':>10} "
+        f"{'CPU/s':>10} {'us/tick':>8}"
+    )
+    cases = [(1, n, args.ticks) for n in (4, 16, 36, 100)] + [(20, 36, args.batch_ticks)]
+    for worlds, robots, ticks in cases:
+        case = batched if worlds > 1 else config
+        run_case(case, robots, worlds, max(ticks // 10, 10), args.seed)  # warm-up
+        runs = [run_case(case, robots, worlds, ticks, args.seed) for _ in range(args.repeats)]
+        times = [wall for wall, _ in runs]
+        steps = robots * worlds * ticks
+        best, median = steps / min(times), steps / statistics.median(times)
+        per_cpu = steps / min(cpu for _, cpu in runs)
+        target = TARGETS.get((worlds, robots))
+        note = f"  (target {target:,})" if target else ""
+        print(
+            f"{worlds:>6} {robots:>6} {ticks:>6} {best:>10,.0f} {median:>10,.0f} "
+            f"{per_cpu:>10,.0f} {1e6 * min(times) / ticks:>8.0f}{note}",
+            flush=True,
+        )
+    print(
+        "physics alone (Chipmunk + state in/out), 1 world x 36: "
+        f"{physics_only(config):.0f} us/tick"
+    )
+    return 0
+
+
+def physics_only(config, robots: int = 36, ticks: int = 2000) -> float:
+    """Microseconds per tick of `Arena.step` alone, robots driving straight at top speed."""
+    poses = start_poses(config, robots, world_rng(0))
+    arena = Arena(config, poses)
+    arena.drive[:robots, 0] = config.robot.max_linear * np.cos(poses[:, 2])
+    arena.drive[:robots, 1] = config.robot.max_linear * np.sin(poses[:, 2])
+    out = np.empty((robots, 3))
+    start = time.perf_counter()
+    for _ in range(ticks):
+        arena.step(out)
+    return 1e6 * (time.perf_counter() - start) / ticks
+
+
+if __name__ == "__main__":
+    sys.exit(main())

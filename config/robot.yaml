@@ -1,0 +1,41 @@
+# The robot: foraging, collision avoidance, rewards, learners (swarm_rl.config.RobotConfig).
+# Units: m, s, rad; degrees only in keys ending in _deg. The readings of the
+# paper behind these numbers: docs/model.md, section "Robot".
+foraging:
+  control_period: 0.1          # s; must equal the world's dt
+  collision_radius: 0.04       # m from the body surface (paper Section 5.1)
+  cruise_speed: 0.1            # m/s (Krembot top speed 0.25)
+  max_angular_speed: 3.0       # rad/s (the world clamps at 180 deg/s)
+  heading_gain: 4.0            # 1/s
+  turn_in_place_deg: 30.0      # larger heading errors: stop and turn
+  wander_turn_probability: 0.1 # per tick
+  wander_max_turn_deg: 90.0
+  wall_spread_deg: 60.0        # back from a wall: 180 +- this
+  wall_escape_time: 2.0        # s the escape heading is held
+avoidance:
+  action_time: 1.5             # s an avoidance action runs before re-deciding
+  dynamic_window_clearance: 0.1  # m: a sector with nothing nearer is free
+method:
+  name: modular                # random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic
+  state: binary                # modular only: binary | extended
+reward:
+  kind: delta                  # delta (Eq. 3) | omega (Eq. 2) | ei (a cost)
+  alpha: 1.0
+  beta: 1.0
+  cbar: own                    # the others' collision time estimated by the robot's own C_k
+ucb:
+  rate: 0.1                    # paper: learning rate 0.1
+  exploration: 1.0
+council:
+  sigma: 2.0                   # Algorithm 1
+  sigma_unit: deg              # deg (literal) | step (45-degree steps)
+  credit: executed             # arm each learner updates: executed | vote
+r_learning:
+  alpha: 0.1
+  beta: 0.1
+  epsilon: 0.1
+  myopic: true
+q_learning_ct:
+  lam: 0.01                    # 1/s, alpha_t = 1 - exp(-lam * tau)
+  discount_rate: 0.01          # 1/s
+  epsilon: 0.1

@@ -1,0 +1,216 @@
+"""The world's settings: arena geometry, physics, robot and sensor constants, pucks.
+
+All of them come from one YAML file (``config/world.yaml``), whose two
+top-level keys are ``world`` (the constants every arena shares) and
+``arenas`` (one geometry per arena name). `load_world_config` picks one arena
+and returns a single frozen `WorldConfig`. Degrees appear only in keys ending
+in ``_deg``; the properties without that suffix give radians.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+from pydantic import Field
+
+from sim_world.configio import Config, ConfigError, from_mapping, load
+
+__all__ = [
+    "SECTORS",
+    "ArenaConfig",
+    "BaseConfig",
+    "PhysicsConfig",
+    "PucksConfig",
+    "RobotConfig",
+    "SensorConfig",
+    "WorldConfig",
+    "WorldFile",
+    "WorldSettings",
+    "default_config_path",
+    "load_world_config",
+]
+
+SECTORS = 8
+"""Number of range sensors (sectors) per robot; sensor i looks at i * 45 degrees."""
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+
+
+class BaseConfig(Config):
+    """One home base: a disc on the floor where carried pucks are dropped."""
+
+    centre: tuple[float, float]
+    """Centre (x, y) in the arena frame, m."""
+    radius: Positive
+    """Radius, m (the paper's bases are 0.3 m across)."""
+
+
+class ArenaConfig(Config):
+    """A square, walled arena with its origin at the lower-left corner."""
+
+    side: Positive
+    """Inner side length, m (1.2247 m gives the paper's 1.5 m^2)."""
+    bases: tuple[BaseConfig, ...] = Field(min_length=1)
+    """The home bases."""
+
+    def base_centres(self) -> np.ndarray:
+        """Bases' centres, shape (K, 2), m."""
+        return np.array([b.centre for b in self.bases], dtype=float).reshape(-1, 2)
+
+    def base_radii(self) -> np.ndarray:
+        """Bases' radii, shape (K,), m."""
+        return np.array([b.radius for b in self.bases], dtype=float)
+
+
+class PhysicsConfig(Config):
+    """Chipmunk (pymunk) integration settings."""
+
+    substeps: Annotated[int, Field(ge=1, le=100)] = 3
+    """Physics steps per control tick (each dt / substeps long)."""
+    collision_slop: NonNegative = 0.0005
+    """Overlap Chipmunk allows without correcting it, m."""
+    collision_bias: Annotated[float, Field(gt=0, lt=1)] = 1e-7
+    """Fraction of an overlap left uncorrected after one second."""
+    iterations: Annotated[int, Field(ge=1, le=1000)] = 10
+    """Chipmunk solver iterations per physics step."""
+    threads: Annotated[int, Field(ge=1, le=64)] = 1
+    """Threads stepping a batch's worlds (each world's space in one thread, so
+    runs stay deterministic); 1 when processes already fill the cores."""
+
+
+class RobotConfig(Config):
+    """Krembot body and drive limits."""
+
+    radius: Positive = 0.0325
+    """Body radius, m (the Krembot is 0.065 m across)."""
+    mass: Positive = 0.3
+    """Body mass, kg (matters only when robots push each other)."""
+    max_linear: Positive = 0.25
+    """Top linear speed, m/s; commands are clamped to +-this."""
+    max_turn_rate_deg: Annotated[float, Field(gt=0, le=3600)] = 180.0
+    """Top turn rate, deg/s; commands are clamped to +-this."""
+
+    @property
+    def max_angular(self) -> float:
+        """Top turn rate, rad/s."""
+        return math.radians(self.max_turn_rate_deg)
+
+
+class SensorConfig(Config):
+    """The 8 sector range sensors."""
+
+    range_min: NonNegative = 0.07
+    """The Krembot's nominal near limit, m from the body surface (see clamp_below_min)."""
+    range_max: Positive = 0.255
+    """Farthest distance sensed, m from the body surface."""
+    half_width_deg: Annotated[float, Field(gt=0, le=90)] = 22.5
+    """Half the angular width of each sector, deg."""
+    clamp_below_min: bool = False
+    """Report objects nearer than range_min as range_min (true) or at their distance."""
+
+    @property
+    def half_width(self) -> float:
+        """Half the angular width of each sector, rad."""
+        return math.radians(self.half_width_deg)
+
+
+class PucksConfig(Config):
+    """Pucks: flat discs robots drive over, pick up and carry to a base."""
+
+    count: Annotated[int, Field(ge=0, le=10000)] = 20
+    """Pucks on the floor at any time."""
+    radius: Positive = 0.05
+    """Puck radius, m (the paper's pucks are 0.1 m across)."""
+    pickup_radius: Positive = 0.05
+    """A free robot picks a puck up when its centre is this close to the puck's, m."""
+    spawn_attempts: Annotated[int, Field(ge=1)] = 10000
+    """Random draws tried for a free spot before placing a puck fails with an error."""
+
+
+class WorldSettings(Config):
+    """Settings shared by every arena (the ``world`` section of the file)."""
+
+    dt: Annotated[float, Field(gt=0, le=10)] = 0.1
+    """Control period, s (10 Hz)."""
+    start_clearance: NonNegative = 0.005
+    """Minimum gap between robots' bodies, and to walls, at the start, m."""
+    physics: PhysicsConfig = PhysicsConfig()
+    robot: RobotConfig = RobotConfig()
+    sensor: SensorConfig = SensorConfig()
+    pucks: PucksConfig = PucksConfig()
+
+
+class WorldFile(Config):
+    """The whole world file: shared settings and the arenas by name."""
+
+    world: WorldSettings = WorldSettings()
+    arenas: dict[str, ArenaConfig]
+
+
+class WorldConfig(Config):
+    """Everything a world needs: the shared settings and one arena."""
+
+    name: str
+    """The arena's name, e.g. ``arena1``."""
+    arena: ArenaConfig
+    dt: Annotated[float, Field(gt=0, le=10)] = 0.1
+    """Control period, s."""
+    start_clearance: NonNegative = 0.005
+    """Minimum gap between robots' bodies, and to walls, at the start, m."""
+    physics: PhysicsConfig = PhysicsConfig()
+    robot: RobotConfig = RobotConfig()
+    sensor: SensorConfig = SensorConfig()
+    pucks: PucksConfig = PucksConfig()
+
+
+def default_config_path() -> Path:
+    """The packaged ``world.yaml``: this checkout's ``config/``, else the installed share/."""
+    here = Path(__file__).resolve().parent.parent / "config" / "world.yaml"
+    candidates = [here, Path(sys.prefix) / "share" / "swarm_rl" / "config" / "world.yaml"]
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        if prefix:
+            candidates.append(Path(prefix) / "share" / "swarm_rl" / "config" / "world.yaml")
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise ConfigError("world.yaml not found; looked in: " + ", ".join(map(str, candidates)))
+
+
+def _check_geometry(config: WorldConfig, source: str) -> None:
+    # Geometry that validates field by field can still be impossible together.
+    side = config.arena.side
+    where = f"{source}: arenas.{config.name}"
+    for i, base in enumerate(config.arena.bases):
+        x, y = base.centre
+        if not (0 <= x <= side and 0 <= y <= side):
+            raise ConfigError(f"{where}.bases.{i}.centre: {base.centre} is outside the arena")
+    if 2 * config.robot.radius >= side:
+        raise ConfigError(f"{source}: world.robot.radius: robot does not fit the arena")
+    if 2 * config.pucks.radius >= side:
+        raise ConfigError(f"{source}: world.pucks.radius: puck does not fit the arena")
+
+
+def load_world_config(
+    path: str | os.PathLike[str] | None = None, arena: str = "arena1"
+) -> WorldConfig:
+    """Load the world file at `path` (default: `default_config_path`) for arena `arena`.
+
+    Raises `ConfigError` naming the file and the key for an unknown key, a
+    wrong type, a value out of range, an unknown arena or an impossible geometry.
+    """
+    path = Path(path) if path is not None else default_config_path()
+    whole = load(WorldFile, path)
+    if arena not in whole.arenas:
+        known = ", ".join(sorted(whole.arenas)) or "none"
+        raise ConfigError(f"{path}: arenas.{arena}: no such arena (the file has: {known})")
+    data = whole.world.model_dump()
+    data.update(name=arena, arena=whole.arenas[arena].model_dump())
+    config = from_mapping(WorldConfig, data, str(path))
+    _check_geometry(config, str(path))
+    return config

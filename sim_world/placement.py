@@ -1,0 +1,109 @@
+"""Seeded random placement of robots (start poses) and pucks (free spots).
+
+Both use rejection sampling on the world's generator, drawing candidates in
+fixed-size chunks so that a seed always gives the same placements. A
+request that cannot be met within the configured number of draws is an
+error, never an endless loop.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sim_world.config import WorldConfig
+
+__all__ = ["PlacementError", "check_fits", "free_puck_spot", "start_poses"]
+
+_CHUNK = 64  # candidates drawn at a time
+_HEX_DENSITY = math.pi / (2.0 * math.sqrt(3.0))  # densest packing of equal discs
+
+
+class PlacementError(ValueError):
+    """The requested robots or pucks do not fit the arena."""
+
+
+def check_fits(config: WorldConfig, robots: int) -> None:
+    """Raise `PlacementError` if `robots` robots cannot fit the arena even packed.
+
+    The bound is the densest packing of discs of radius r + clearance / 2 in
+    the square their centres may use; random placement fills less than it.
+    """
+    if robots < 1:
+        raise PlacementError(f"robots must be at least 1 (got {robots})")
+    side, radius, gap = config.arena.side, config.robot.radius, config.start_clearance
+    spacing = 2.0 * radius + gap
+    bound = int(_HEX_DENSITY * (side - gap) ** 2 / (math.pi * (spacing / 2.0) ** 2))
+    if robots > bound:
+        raise PlacementError(
+            f"{robots} robots of radius {radius} m with {gap} m clearance cannot fit "
+            f"arena {config.name} (side {side} m): at most {bound} even when packed"
+        )
+
+
+def start_poses(config: WorldConfig, robots: int, rng: np.random.Generator) -> np.ndarray:
+    """(robots, 3) start poses x, y (m), theta (rad): uniform, not overlapping.
+
+    Bodies keep ``start_clearance`` from each other and from the walls.
+    Raises `PlacementError` when the robots cannot fit (a packing bound) or
+    when random placement fails within ``pucks.spawn_attempts`` draws per robot.
+    """
+    check_fits(config, robots)
+    side, radius, gap = config.arena.side, config.robot.radius, config.start_clearance
+    low, high = radius + gap, side - radius - gap
+    spacing = 2.0 * radius + gap
+    placed = np.empty((robots, 2))
+    attempts = config.pucks.spawn_attempts
+    for i in range(robots):
+        tried = 0
+        while True:
+            if tried >= attempts:
+                raise PlacementError(
+                    f"placed only {i} of {robots} robots in arena {config.name} after "
+                    f"{attempts} random draws for robot {i}; ask for fewer robots"
+                )
+            cand = rng.uniform(low, high, size=(_CHUNK, 2))
+            tried += _CHUNK
+            d2 = ((cand[:, None, :] - placed[None, :i, :]) ** 2).sum(axis=2)
+            ok = np.flatnonzero((d2 >= spacing * spacing).all(axis=1))
+            if ok.size:
+                placed[i] = cand[ok[0]]
+                break
+    theta = rng.uniform(-math.pi, math.pi, size=robots)
+    return np.column_stack((placed, theta))
+
+
+def free_puck_spot(
+    config: WorldConfig,
+    rng: np.random.Generator,
+    pucks: np.ndarray,
+    robots: np.ndarray,
+) -> np.ndarray:
+    """A uniformly random free spot (x, y), m, for a new puck.
+
+    Free: the puck lies inside the walls and overlaps no base, none of the
+    other `pucks` (shape (P, 2)) and no robot body (centres `robots`, (N, 2)).
+    Raises `PlacementError` after ``pucks.spawn_attempts`` failed draws.
+    """
+    side, rp = config.arena.side, config.pucks.radius
+    centres, radii = config.arena.base_centres(), config.arena.base_radii()
+    near_puck = (2.0 * rp) ** 2
+    near_robot = (rp + config.robot.radius) ** 2
+    near_base = (radii + rp) ** 2
+    tried = 0
+    while tried < config.pucks.spawn_attempts:
+        cand = rng.uniform(rp, side - rp, size=(_CHUNK, 2))
+        tried += _CHUNK
+        ok = (((cand[:, None, :] - centres[None]) ** 2).sum(axis=2) >= near_base).all(axis=1)
+        if len(pucks):
+            ok &= (((cand[:, None, :] - pucks[None]) ** 2).sum(axis=2) >= near_puck).all(axis=1)
+        if len(robots):
+            ok &= (((cand[:, None, :] - robots[None]) ** 2).sum(axis=2) >= near_robot).all(axis=1)
+        hits = np.flatnonzero(ok)
+        if hits.size:
+            return cand[hits[0]]
+    raise PlacementError(
+        f"no free spot for a puck in arena {config.name} after "
+        f"{config.pucks.spawn_attempts} random draws; use fewer pucks or robots"
+    )

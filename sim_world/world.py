@@ -1,0 +1,394 @@
+"""The foraging world: `WorldBatch` steps several independent worlds; `World` is one.
+
+Tick order (one `step`), the same for every world:
+
+1. Commands are checked and clamped: linear speed to +-robot.max_linear,
+   turn rate to +-robot.max_turn_rate_deg; the LED states are stored.
+2. Physics: each robot's velocity is set to its command, along its heading
+   at mid-tick (theta + w dt / 2), less its part into bodies it touches
+   (robots do not push; `WorldBatch._hold_back`); the space takes
+   physics.substeps steps.
+3. Deliveries: a robot carrying a puck whose centre is inside a base drops
+   it there; that base's count goes up by one (the first base in the
+   configuration's order if bases overlap).
+4. Pickups: a robot not carrying a puck whose centre is within
+   pucks.pickup_radius of a puck's centre picks up the nearest such puck;
+   when two robots reach one puck, the lower row gets it. Each picked-up
+   puck is replaced at once by a new one at a uniformly random free spot
+   (`placement.free_puck_spot`), in row order, so the number of pucks on the
+   floor never changes.
+5. Sensing of the new poses (with this tick's LED states); the observation
+   is returned with this tick's events.
+
+`reset` places the robots first (seeded, non-overlapping), then the pucks,
+both from the world's stream `seeding.world_rng(seed)`, and builds a fresh
+pymunk Space: a world's run depends only on its seed and its commands.
+"""
+
+from __future__ import annotations
+
+import operator
+from collections.abc import Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
+import numpy as np
+
+from sim_world.config import WorldConfig
+from sim_world.physics import Arena
+from sim_world.placement import check_fits, free_puck_spot, start_poses
+from sim_world.seeding import world_rng
+from sim_world.sensing import SensorModel, wrap_angle
+from sim_world.types import Command, Event, Events, Observation
+
+__all__ = ["World", "WorldBatch"]
+
+_MAX_LED = 3
+
+
+class WorldBatch:
+    """`worlds` independent worlds of `robots` robots each, sensed in one pass.
+
+    Arrays are flat and world-major: row ``w * robots + i`` is robot i of world w.
+    """
+
+    def __init__(self, config: WorldConfig, robots: int, worlds: int) -> None:
+        if not isinstance(robots, int) or isinstance(robots, bool) or robots < 1:
+            raise ValueError(f"robots must be a positive integer (got {robots!r})")
+        if not isinstance(worlds, int) or isinstance(worlds, bool) or worlds < 1:
+            raise ValueError(f"worlds must be a positive integer (got {worlds!r})")
+        check_fits(config, robots)  # before allocating work arrays for that many
+        self.config, self.robots, self.worlds = config, robots, worlds
+        self.rows = robots * worlds
+        sensor = config.sensor
+        self._sensor = SensorModel(
+            worlds,
+            robots,
+            config.arena.side,
+            config.robot.radius,
+            sensor.range_max,
+            sensor.half_width,
+            sensor.range_min,
+            sensor.clamp_below_min,
+            config.physics.collision_slop,
+        )
+        self._pickup2 = config.pucks.pickup_radius**2
+        self._max_linear = config.robot.max_linear
+        self._max_angular = config.robot.max_angular
+        self._centres = config.arena.base_centres()
+        self._radii2 = config.arena.base_radii() ** 2
+        self._arenas: list[Arena] = []
+        self.tick = -1
+        threads = min(config.physics.threads, worlds)
+        self._pool = ThreadPoolExecutor(threads) if threads > 1 else None
+        self._chunks = [range(t, worlds, threads) for t in range(threads)]
+
+    # -- state the arena node and the renderer may read --------------------------
+    @property
+    def pose(self) -> np.ndarray:
+        """(B, 3) x, y (m), theta (rad, in (-pi, pi]) of every robot (a copy)."""
+        self._require_reset()
+        return np.column_stack((self._xy, wrap_angle(self._theta)))
+
+    @property
+    def carrying(self) -> np.ndarray:
+        """(B,) bool: the robot carries a puck (a copy)."""
+        self._require_reset()
+        return self._carrying.copy()
+
+    @property
+    def pucks(self) -> np.ndarray:
+        """(worlds, pucks.count, 2) centres of the pucks on the floor, m (a copy)."""
+        self._require_reset()
+        return self._pucks.copy()
+
+    @property
+    def delivered(self) -> np.ndarray:
+        """(worlds, bases) pucks delivered to each base since reset."""
+        self._require_reset()
+        return self._delivered.copy()
+
+    @property
+    def led(self) -> np.ndarray:
+        """(B,) uint8 LED states from the last command (0 after reset)."""
+        self._require_reset()
+        return self._led.copy()
+
+    def _require_reset(self) -> None:
+        if self.tick < 0:
+            raise RuntimeError("call reset(seed=...) before using the world")
+
+    # -- the gym-shaped API --------------------------------------------------------
+    def reset(
+        self, *, seeds: Sequence[int], options: Mapping[str, Any] | None = None
+    ) -> tuple[Observation, dict[str, Any]]:
+        """Start every world afresh; world w from root seed ``seeds[w]``.
+
+        `options` (optional, for scripted scenarios) may give ``"poses"``, (B, 3)
+        x, y, theta to start from instead of random poses, and ``"pucks"``,
+        (worlds, pucks.count, 2) puck centres instead of random ones.
+        Returns the tick-0 observation and an info dict (``seeds``).
+        """
+        seeds = [operator.index(s) for s in seeds]
+        if len(seeds) != self.worlds:
+            raise ValueError(f"reset needs {self.worlds} seeds, got {len(seeds)}")
+        if any(s < 0 for s in seeds):
+            raise ValueError(f"seeds must be non-negative integers (got {seeds})")
+        options = dict(options or {})
+        unknown = set(options) - {"poses", "pucks"}
+        if unknown:
+            raise ValueError(f"unknown reset options: {sorted(unknown)} (known: poses, pucks)")
+        cfg, n = self.config, self.robots
+        given_poses = self._given(options.get("poses"), (self.rows, 3), "poses")
+        given_pucks = self._given(options.get("pucks"), (self.worlds, cfg.pucks.count, 2), "pucks")
+        self._rngs = [world_rng(s) for s in seeds]
+        poses = np.empty((self.rows, 3))
+        self._pucks = np.empty((self.worlds, cfg.pucks.count, 2))
+        self._arenas = []
+        for w, rng in enumerate(self._rngs):
+            rows = slice(w * n, (w + 1) * n)
+            poses[rows] = start_poses(cfg, n, rng) if given_poses is None else given_poses[rows]
+            if given_pucks is not None:
+                self._pucks[w] = given_pucks[w]
+            else:
+                for j in range(cfg.pucks.count):
+                    spot = free_puck_spot(cfg, rng, self._pucks[w, :j], poses[rows, :2])
+                    self._pucks[w, j] = spot
+            self._arenas.append(Arena(cfg, poses[rows]))
+        self._xy = poses[:, :2].copy()
+        self._theta = poses[:, 2].copy()
+        self._state = np.empty((self.worlds, n, 3))  # physics out: theta, x, y
+        self._carrying = np.zeros(self.rows, dtype=bool)
+        self._led = np.zeros(self.rows, dtype=np.uint8)
+        self._delivered = np.zeros((self.worlds, len(cfg.arena.bases)), dtype=np.int64)
+        self.tick = 0
+        return self._observe(), {"seeds": seeds}
+
+    def _given(self, value: Any, shape: tuple[int, ...], name: str) -> np.ndarray | None:
+        if value is None:
+            return None
+        array = np.array(value, dtype=float)
+        if array.shape != shape:
+            raise ValueError(f"reset option {name} must have shape {shape}, got {array.shape}")
+        if not np.isfinite(array).all():
+            raise ValueError(f"reset option {name} has non-finite values")
+        side = self.config.arena.side
+        margin = self.config.robot.radius if name == "poses" else self.config.pucks.radius
+        xy = array[..., :2]
+        if (xy < margin).any() or (xy > side - margin).any():
+            raise ValueError(f"reset option {name}: a body would stick out of the arena")
+        return array
+
+    def step(self, commands: Command) -> tuple[Observation, Events]:
+        """Advance every world one tick (order: module docstring); see `Command`."""
+        self._require_reset()
+        linear, angular, led = self._check(commands)
+        self._drive(linear, angular)
+        self.tick += 1
+        events = Events(
+            picked_up=np.zeros(self.rows, dtype=bool),
+            delivered=np.zeros(self.rows, dtype=bool),
+            delivered_base=np.full(self.rows, -1, dtype=np.int64),
+        )
+        self._led = led
+        self._deliver(events)
+        self._pick_up(events)
+        return self._observe(), events
+
+    # -- the tick's parts -------------------------------------------------------------
+    def _check(self, commands: Command) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        values = []
+        for name in ("linear", "angular", "led"):
+            value = np.asarray(getattr(commands, name))
+            if value.shape != (self.rows,):
+                raise ValueError(
+                    f"Command.{name} must have shape ({self.rows},), got {value.shape}"
+                )
+            # A finite sum means finite entries (the full check runs only if not).
+            if name != "led" and not np.isfinite(value.sum()) and not np.isfinite(value).all():
+                raise ValueError(f"Command.{name} has non-finite values")
+            values.append(value)
+        linear, angular, led = values
+        if led.dtype.kind not in "ui" or led.max() > _MAX_LED or led.min() < 0:
+            raise ValueError(f"Command.led must be integers 0..{_MAX_LED}")
+        linear = np.minimum(np.maximum(linear, -self._max_linear), self._max_linear)
+        angular = np.minimum(np.maximum(angular, -self._max_angular), self._max_angular)
+        return linear, angular, led.astype(np.uint8)
+
+    def _drive(self, linear: np.ndarray, angular: np.ndarray) -> None:
+        heading = self._theta + angular * (0.5 * self.config.dt)
+        velocity = np.empty((self.rows, 2))
+        np.multiply(linear, np.cos(heading), out=velocity[:, 0])
+        np.multiply(linear, np.sin(heading), out=velocity[:, 1])
+        velocity = self._hold_back(velocity)
+        n = self.robots
+        for w, arena in enumerate(self._arenas):
+            drive = arena.drive
+            drive[:n, :2] = velocity[w * n : (w + 1) * n]
+            drive[:n, 2] = angular[w * n : (w + 1) * n]
+        if self._pool is None:
+            self._step_worlds(range(self.worlds))
+        else:  # Chipmunk runs without the GIL: worlds in threads overlap
+            list(self._pool.map(self._step_worlds, self._chunks))
+        state = self._state.reshape(self.rows, 3)
+        self._theta = state[:, 0].copy()
+        self._xy = state[:, 1:].copy()
+
+    def _step_worlds(self, worlds: Sequence[int]) -> None:
+        for w in worlds:
+            self._arenas[w].step(self._state[w])
+
+    def _hold_back(self, velocity: np.ndarray) -> np.ndarray:
+        """(B, 2) commanded velocities less their parts into bodies already touched.
+
+        Robots do not push each other or the walls: without this, each tick's
+        command would drive a robot back into a contact the solver had just
+        stopped it at, and crowds would compress far beyond the overlap
+        tolerance. Contacts come from the last sensing pass, in row order,
+        so the sums are deterministic. A robot held back by several contacts
+        at once whose corrected velocity would point backwards stops instead.
+        """
+        contacts, walls = self._sensed.contacts, self._sensed.walls
+        touching_walls = walls.any()
+        if not contacts.rows.size and not touching_walls:
+            return velocity
+        out = velocity.copy()
+        if contacts.rows.size:
+            n = contacts.normals.view(float).reshape(-1, 2)
+            into = np.maximum((velocity[contacts.rows] * n).sum(axis=1), 0.0)
+            out[:, 0] -= np.bincount(contacts.rows, into * n[:, 0], minlength=self.rows)
+            out[:, 1] -= np.bincount(contacts.rows, into * n[:, 1], minlength=self.rows)
+        if touching_walls:  # walls x = side, y = side (positive), x = 0, y = 0 (negative)
+            blocked = walls[:, :2] & (out > 0.0) | walls[:, 2:] & (out < 0.0)
+            out[blocked] = 0.0
+        backwards = (out * velocity).sum(axis=1) < 0.0
+        out[backwards] = 0.0
+        return out
+
+    def _deliver(self, events: Events) -> None:
+        if not self._carrying.any():
+            return
+        dx = self._xy[:, 0:1] - self._centres[:, 0]
+        dy = self._xy[:, 1:2] - self._centres[:, 1]
+        inside = (dx * dx + dy * dy < self._radii2) & self._carrying[:, None]
+        if not inside.any():
+            return
+        for row in np.flatnonzero(inside.any(axis=1)):
+            base = int(np.argmax(inside[row]))
+            self._carrying[row] = False
+            events.delivered[row] = True
+            events.delivered_base[row] = base
+            self._delivered[row // self.robots, base] += 1
+            x, y = self._xy[row]
+            events.records.append(Event("delivery", self.tick, int(row), float(x), float(y), base))
+
+    def _pick_up(self, events: Events) -> None:
+        if self.config.pucks.count == 0:
+            return
+        shape = (self.worlds, self.robots, 1)
+        dx = self._xy[:, 0].reshape(shape) - self._pucks[:, None, :, 0]
+        dy = self._xy[:, 1].reshape(shape) - self._pucks[:, None, :, 1]
+        d2 = dx * dx + dy * dy  # (W, N, P)
+        reach = d2 <= self._pickup2
+        if not reach.any():
+            return
+        reach &= ~self._carrying.reshape(shape)
+        self._moved: dict[int, set[int]] = {}
+        for w, i in zip(*np.nonzero(reach.any(axis=2)), strict=True):
+            self._take(int(w), int(i), d2[w, i], reach[w, i], events)
+
+    def _take(self, w: int, i: int, d2: np.ndarray, reach: np.ndarray, events: Events) -> None:
+        # d2 and reach were computed before this tick's respawns: a puck that
+        # another robot took (and that was moved) must not be taken again.
+        reach = reach & self._fresh_mask(w)
+        if not reach.any():
+            return
+        j = int(np.flatnonzero(reach)[np.argmin(d2[reach])])
+        row = w * self.robots + i
+        x, y = self._pucks[w, j]
+        self._moved.setdefault(w, set()).add(j)
+        self._carrying[row] = True
+        events.picked_up[row] = True
+        events.records.append(Event("pickup", self.tick, row, float(x), float(y), -1))
+        others = np.delete(self._pucks[w], j, axis=0)
+        robots = self._xy[w * self.robots : (w + 1) * self.robots]
+        self._pucks[w, j] = free_puck_spot(self.config, self._rngs[w], others, robots)
+
+    def _fresh_mask(self, w: int) -> np.ndarray:
+        mask = np.ones(self.config.pucks.count, dtype=bool)
+        mask[list(self._moved.get(w, ()))] = False
+        return mask
+
+    def _observe(self) -> Observation:
+        theta = wrap_angle(self._theta)
+        sensed = self._sensor.sense(self._xy, theta, self._led)
+        self._sensed = sensed  # its contacts hold the next tick's commands back
+        return Observation(
+            tick=self.tick,
+            time=self.tick * self.config.dt,
+            ranges=sensed.ranges,
+            kinds=sensed.kinds,
+            neighbour_heading=sensed.neighbour_heading,
+            neighbour_state=sensed.neighbour_state,
+            pose=np.column_stack((self._xy, theta)),
+            carrying=self._carrying.copy(),
+        )
+
+
+class World:
+    """One foraging world of `robots` robots: a `WorldBatch` of one world.
+
+    `reset(seed=s)` gives exactly the run of world w in a batch reset with
+    ``seeds[w] == s``.
+    """
+
+    def __init__(self, config: WorldConfig, robots: int) -> None:
+        self._batch = WorldBatch(config, robots, 1)
+        self.config, self.robots = config, robots
+
+    @property
+    def tick(self) -> int:
+        """Ticks since reset (-1 before the first reset)."""
+        return self._batch.tick
+
+    @property
+    def pose(self) -> np.ndarray:
+        """(robots, 3) x, y (m), theta (rad, in (-pi, pi]) (a copy)."""
+        return self._batch.pose
+
+    @property
+    def carrying(self) -> np.ndarray:
+        """(robots,) bool: the robot carries a puck (a copy)."""
+        return self._batch.carrying
+
+    @property
+    def pucks(self) -> np.ndarray:
+        """(pucks.count, 2) centres of the pucks on the floor, m (a copy)."""
+        return self._batch.pucks[0]
+
+    @property
+    def delivered(self) -> np.ndarray:
+        """(bases,) pucks delivered to each base since reset."""
+        return self._batch.delivered[0]
+
+    @property
+    def led(self) -> np.ndarray:
+        """(robots,) uint8 LED states from the last command."""
+        return self._batch.led
+
+    def reset(
+        self, *, seed: int, options: Mapping[str, Any] | None = None
+    ) -> tuple[Observation, dict[str, Any]]:
+        """Start afresh from root seed `seed`; returns the tick-0 observation and info.
+
+        `options` as in `WorldBatch.reset`, with ``"pucks"`` shaped (pucks.count, 2).
+        """
+        options = dict(options or {})
+        if options.get("pucks") is not None:
+            options["pucks"] = np.asarray(options["pucks"], dtype=float)[None]
+        observation, info = self._batch.reset(seeds=[seed], options=options)
+        return observation, {"seed": info["seeds"][0]}
+
+    def step(self, commands: Command) -> tuple[Observation, Events]:
+        """Advance one tick (order: module docstring); arrays are (robots, ...)."""
+        return self._batch.step(commands)

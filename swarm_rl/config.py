@@ -1,0 +1,184 @@
+"""The robot's settings: foraging, avoidance, method, reward and learner parameters.
+
+One `RobotConfig` tree, loaded from ``config/robot.yaml`` with
+`sim_world.configio.load`; every reading of the paper that this project had to
+decide is a key here (see docs/model.md, "## Robot"). Angles are in degrees
+only in keys ending in ``_deg``; everything else is SI.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field
+
+from sim_world.configio import Config, ConfigError, load
+
+__all__ = [
+    "METHODS",
+    "AvoidanceConfig",
+    "CouncilConfig",
+    "ForagingConfig",
+    "MethodConfig",
+    "QLearningCTConfig",
+    "RLearningConfig",
+    "RewardConfig",
+    "RobotConfig",
+    "UCBConfig",
+    "default_config_path",
+    "load_robot_config",
+]
+
+METHODS = (
+    "random",
+    "dynamic_window",
+    "modular",
+    "r_learning",
+    "q_learning_ct",
+    "r_learning_algorithmic",
+)
+MethodName = Literal[
+    "random", "dynamic_window", "modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"
+]
+
+
+class ForagingConfig(Config):
+    """The foraging state machine shared by every method (paper Section 5.1)."""
+
+    control_period: float = Field(0.1, gt=0.0)
+    """Seconds per control tick; must equal the world's dt (checked on the first tick)."""
+    collision_radius: float = Field(0.04, gt=0.0)
+    """Metres from the body surface: a robot this close starts a stage, a wall a turn."""
+    cruise_speed: float = Field(0.1, gt=0.0, le=0.25)
+    """Linear speed while wandering, carrying and avoiding, m/s (Krembot top: 0.25)."""
+    max_angular_speed: float = Field(3.0, gt=0.0)
+    """Largest angular speed commanded, rad/s."""
+    heading_gain: float = Field(4.0, gt=0.0)
+    """Proportional heading controller: angular = gain * heading error, 1/s."""
+    turn_in_place_deg: float = Field(30.0, gt=0.0, le=180.0)
+    """Heading error above which the robot stops and turns in place, degrees."""
+    wander_turn_probability: float = Field(0.1, ge=0.0, le=1.0)
+    """Per tick, the chance that the random walk picks a new heading."""
+    wander_max_turn_deg: float = Field(90.0, ge=0.0, le=180.0)
+    """The random walk turns uniformly within +- this many degrees."""
+    wall_spread_deg: float = Field(60.0, ge=0.0, le=90.0)
+    """Turning back from a wall: heading + 180 deg + uniform within +- this, degrees."""
+    wall_escape_time: float = Field(2.0, ge=0.0)
+    """Seconds the wall-escape heading is held before wandering or homing resumes."""
+
+
+class AvoidanceConfig(Config):
+    """How a chosen collision-avoidance action is executed."""
+
+    action_time: float = Field(1.5, gt=0.0)
+    """Seconds an avoidance action runs before the robot may re-decide."""
+    dynamic_window_clearance: float = Field(0.1, gt=0.0)
+    """Dynamic Window: a sector is free when nothing is sensed within this, metres."""
+
+
+class MethodConfig(Config):
+    """Which collision-avoidance method runs, on which state representation."""
+
+    name: MethodName = "modular"
+    """random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic."""
+    state: Literal["binary", "extended"] = "binary"
+    """Per-sensor states of the modular method: binary (2) or extended (9)."""
+
+
+class RewardConfig(Config):
+    """The stage reward (paper Eq. 2, 3)."""
+
+    kind: Literal["delta", "omega", "ei"] = "delta"
+    """delta (difference reward, Eq. 3), omega (P - C, Eq. 2) or ei (C / (C + P), a cost)."""
+    alpha: float = Field(1.0, ge=0.0)
+    """Eq. 3's alpha: rate of productivity lost per second in collision."""
+    beta: float = Field(1.0, ge=0.0)
+    """Eq. 3's beta: rate of productivity gained per second of foraging."""
+    cbar: Literal["own"] = "own"
+    """Estimate of the others' collision time in Eq. 3: 'own' = this robot's C_k."""
+
+
+class UCBConfig(Config):
+    """Continuous-time UCB1, one per sensor learner of the modular method."""
+
+    rate: float = Field(0.1, gt=0.0, le=1.0)
+    """Learning rate of the exponentially weighted arm value (paper: 0.1)."""
+    exploration: float = Field(1.0, ge=0.0)
+    """Bonus weight c: value + c * range * sqrt(2 ln n / n_a)."""
+
+
+class CouncilConfig(Config):
+    """The council fusing the 8 learners' votes (paper Algorithm 1)."""
+
+    sigma: float = Field(2.0, gt=0.0)
+    """Standard deviation of the Gaussian given to each vote (Algorithm 1: 2)."""
+    sigma_unit: Literal["deg", "step"] = "deg"
+    """Unit of sigma and of the direction differences: deg (literal) or step (45 deg)."""
+    credit: Literal["executed", "vote"] = "executed"
+    """Which arm each learner updates: the executed action, or its own vote."""
+
+
+class RLearningConfig(Config):
+    """R-learning (Schwartz 1993) over the 256 full boolean states."""
+
+    alpha: float = Field(0.1, gt=0.0, le=1.0)
+    """Learning rate of the relative action values (paper: 0.1)."""
+    beta: float = Field(0.1, gt=0.0, le=1.0)
+    """Learning rate of the average reward rho."""
+    epsilon: float = Field(0.1, ge=0.0, le=1.0)
+    """Epsilon-greedy exploration while learning (paper: 0.1)."""
+    myopic: bool = True
+    """True: drop the next-state term max_a' R(s', a') (the paper's 'myopic' version)."""
+
+
+class QLearningCTConfig(Config):
+    """Continuous-time Q-learning over the 256 full boolean states."""
+
+    lam: float = Field(0.01, gt=0.0)
+    """lambda in alpha_t = 1 - exp(-lambda * tau), 1/s."""
+    discount_rate: float = Field(0.01, ge=0.0)
+    """Continuous-time discount: the next state's value is weighted exp(-rate * tau), 1/s."""
+    epsilon: float = Field(0.1, ge=0.0, le=1.0)
+    """Epsilon-greedy exploration while learning."""
+
+
+class RobotConfig(Config):
+    """Everything the robot core needs besides the arena geometry."""
+
+    foraging: ForagingConfig = ForagingConfig()
+    """The foraging state machine."""
+    avoidance: AvoidanceConfig = AvoidanceConfig()
+    """Execution of the avoidance actions."""
+    method: MethodConfig = MethodConfig()
+    """The collision-avoidance method."""
+    reward: RewardConfig = RewardConfig()
+    """The stage reward."""
+    ucb: UCBConfig = UCBConfig()
+    """Continuous-time UCB1 (modular)."""
+    council: CouncilConfig = CouncilConfig()
+    """The council (modular)."""
+    r_learning: RLearningConfig = RLearningConfig()
+    """R-learning (r_learning, r_learning_algorithmic)."""
+    q_learning_ct: QLearningCTConfig = QLearningCTConfig()
+    """Continuous-time Q-learning (q_learning_ct)."""
+
+
+def default_config_path() -> Path:
+    """The packaged ``robot.yaml``: this checkout's ``config/``, else an installed share/."""
+    here = Path(__file__).resolve().parent.parent / "config" / "robot.yaml"
+    candidates = [here, Path(sys.prefix) / "share" / "swarm_rl" / "config" / "robot.yaml"]
+    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+        if prefix:
+            candidates.append(Path(prefix) / "share" / "swarm_rl" / "config" / "robot.yaml")
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise ConfigError("robot.yaml not found; looked in: " + ", ".join(map(str, candidates)))
+
+
+def load_robot_config(path: str | Path | None = None) -> RobotConfig:
+    """Load a `RobotConfig` from `path` (default: `default_config_path`)."""
+    return load(RobotConfig, default_config_path() if path is None else path)

@@ -1,0 +1,46 @@
+"""The council: fuses the 8 learners' votes into one distribution (paper Algorithm 1).
+
+Every vote d (a heading index, ``d * 45`` degrees) adds to each direction A_i
+the weight ``exp(-1/2 (diff / sigma)^2)``, diff the circular difference
+between d and A_i; the sum is normalised to a distribution P and the action
+sampled from P. Algorithm 1 states sigma = 2 with differences in degrees,
+which gives neighbouring directions (45 degrees away) a weight of about
+1e-110: practically a vote count. ``sigma_unit: step`` measures the
+differences in 45-degree steps instead, so sigma = 2 spreads each vote over
+its neighbours as the paper's text describes. Both are kept (docs/model.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+DIRECTIONS = 8
+ANGLES_DEG = np.arange(DIRECTIONS) * 45.0
+
+
+def kernel(sigma: float, unit: str) -> np.ndarray:
+    """(8, 8) weights: row d is what one vote for direction d adds to each direction."""
+    if unit not in ("deg", "step"):
+        raise ValueError(f"council sigma_unit must be 'deg' or 'step', got {unit!r}")
+    if not sigma > 0:
+        raise ValueError(f"council sigma must be positive, got {sigma!r}")
+    diff = np.abs(ANGLES_DEG[:, None] - ANGLES_DEG[None, :])
+    diff = np.where(diff > 180.0, 360.0 - diff, diff)
+    if unit == "step":
+        diff = diff / 45.0
+    return np.exp(-0.5 * (diff / sigma) ** 2)
+
+
+def distribution(votes: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Fused distributions (M, 8) from votes (M, L) heading indices and `kernel` weights."""
+    # ufunc reductions directly: these arrays are tiny and called once per stage
+    fused = np.add.reduce(weights[votes], axis=1)  # sum over the votes of their rows
+    return fused / np.add.reduce(fused, axis=1, keepdims=True)
+
+
+def sample(probabilities: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
+    """Inverse-CDF draws (M,) from distributions (M, K) with uniforms (M,) in [0, 1)."""
+    cdf = np.add.accumulate(probabilities, axis=1)
+    target = uniforms * cdf[:, -1]
+    choice = np.add.reduce(cdf <= target[:, None], axis=1)
+    return np.minimum(choice, probabilities.shape[1] - 1)

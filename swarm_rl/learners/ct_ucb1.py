@@ -1,0 +1,114 @@
+"""Continuous-time UCB1: the bandit of each sensor learner of the modular method.
+
+The paper cites an unpublished thesis for "continuous-time UCB1" with a
+learning rate of 0.1. This project's reading (docs/model.md):
+
+- an arm's value is an exponentially weighted mean of the stage's reward per
+  unit time, ``x_k = r_k / (C_k + P_k)`` (stages differ in length, so a
+  reward rate compares them fairly; ei is already a fraction of time and is
+  used as it is); the first sample initialises the value, later ones move
+  it by the learning rate:  ``v <- v + rate * (x_k - v)``;
+- an arm is chosen by UCB1 with the bonus scaled to the observed range of
+  rates (UCB1's bound assumes rewards in [0, 1]):
+  ``score_a = v_a + c * (x_max - x_min) * sqrt(2 ln n / n_a)``,
+  untried arms first, ties broken by the robot's own draw;
+- in evaluation (learning off) the choice is greedy: the best tried arm.
+
+Tables are per robot b, learner (sensor) l, learner state s and arm a:
+``values (B, L, S, A)`` and ``counts (B, L, S, A)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .common import argmax_rotated
+
+
+class CTUCB1:
+    """A batch of B robots, each with L independent CT-UCB1 learners over S states, A arms."""
+
+    def __init__(
+        self, robots: int, learners: int, states: int, arms: int, rate: float, exploration: float
+    ) -> None:
+        self.rate = rate
+        self.exploration = exploration
+        self.values = np.zeros((robots, learners, states, arms))
+        """Exponentially weighted mean reward rate per (robot, learner, state, arm)."""
+        self.counts = np.zeros((robots, learners, states, arms), dtype=np.int64)
+        """Pulls per (robot, learner, state, arm)."""
+        self.rate_min = np.full(robots, np.inf)
+        """Smallest reward rate seen by each robot (scales the bonus)."""
+        self.rate_max = np.full(robots, -np.inf)
+        """Largest reward rate seen by each robot."""
+        # flat views for cheap gathers (the tables are only ever changed in place)
+        self._arms = arms
+        self._robot_stride = learners * states
+        self._learner_offset = np.arange(learners) * states
+        self._values_by_cell = self.values.reshape(-1, arms)
+        self._counts_by_cell = self.counts.reshape(-1, arms)
+
+    @staticmethod
+    def table_shapes(robots: int, learners: int, states: int, arms: int) -> dict:
+        """Name -> (shape, dtype) of every stored array, for saving and memory accounting."""
+        return {
+            "values": ((robots, learners, states, arms), np.dtype(np.float64)),
+            "counts": ((robots, learners, states, arms), np.dtype(np.int64)),
+            "rate_min": ((robots,), np.dtype(np.float64)),
+            "rate_max": ((robots,), np.dtype(np.float64)),
+        }
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The learner state, by name (the arrays themselves, not copies)."""
+        return {
+            "values": self.values,
+            "counts": self.counts,
+            "rate_min": self.rate_min,
+            "rate_max": self.rate_max,
+        }
+
+    def _cells(self, rows: np.ndarray, states: np.ndarray) -> np.ndarray:
+        """Flat (robot, learner, state) cell index (M, L) of `rows` (M,) in `states` (M, L)."""
+        return rows[:, None] * self._robot_stride + self._learner_offset + states
+
+    def choose(
+        self, rows: np.ndarray, states: np.ndarray, offsets: np.ndarray, greedy: bool
+    ) -> np.ndarray:
+        """Every learner's arm (M, L) for robots `rows` (M,) in `states` (M, L).
+
+        `offsets` (M, L) ints in 0..A-1 break ties (the robot's own draws).
+        """
+        cells = self._cells(rows, states)
+        value = self._values_by_cell[cells]  # (M, L, A)
+        count = self._counts_by_cell[cells]
+        tried = count > 0
+        if greedy:
+            # best tried arm; a learner that tried none ties all arms
+            return argmax_rotated(np.where(tried, value, -np.inf), offsets)
+        # UCB1: v_a + c (x_max - x_min) sqrt(2 ln n / n_a); untried arms first
+        spread = self.rate_max[rows] - self.rate_min[rows]
+        scale = self.exploration * np.where(spread > 0, spread, 1.0)
+        log_n = np.log(np.maximum(np.add.reduce(count, axis=2), 1))
+        bonus = np.sqrt((2.0 * log_n)[:, :, None] / np.maximum(count, 1))
+        score = np.where(tried, value + scale[:, None, None] * bonus, np.inf)
+        return argmax_rotated(score, offsets)
+
+    def update(
+        self, rows: np.ndarray, states: np.ndarray, arms: np.ndarray, rate_sample: np.ndarray
+    ) -> None:
+        """Fold one stage's reward rate (M,) into arm `arms` of each learner.
+
+        rows (M,) distinct robots; states (M, L) each learner's state in the
+        stage; arms (M, L), or (M, 1) for one arm for all learners.
+        Exponentially weighted mean: v <- v + rate * (x - v), the first sample
+        initialising v.
+        """
+        flat = self._cells(rows, states) * self._arms + arms
+        values = self.values.reshape(-1)
+        counts = self.counts.reshape(-1)
+        old = values[flat]
+        sample = rate_sample[:, None]
+        values[flat] = np.where(counts[flat] == 0, sample, old + self.rate * (sample - old))
+        counts[flat] += 1
+        self.rate_min[rows] = np.minimum(self.rate_min[rows], rate_sample)
+        self.rate_max[rows] = np.maximum(self.rate_max[rows], rate_sample)

@@ -1,0 +1,300 @@
+"""The collision-avoidance methods: random, dynamic window, modular, and the full-state learners.
+
+A method is called only for the robots whose stage begins this tick
+(`StageInput`, rows M), so its cost is paid per stage, not per tick. It
+returns a `Choice`; when the next stage begins it receives the finished
+stage as a `Transition` and updates its learner(s).
+
+Uniform draws (the robot's own stream, `StageInput.uniforms` (M, 4)):
+column 0 exploration test, 1 random action, 2 tie-break, 3 the council's
+sample or Aggression's coin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import actions, council, rewards
+from .config import RobotConfig
+from .learners import CTUCB1, QLearningCT, RLearning
+from .learners.common import offsets_from_uniform
+from .states import FULL_STATES, SENSORS, STATES_PER_SENSOR
+
+UNIFORMS = 4
+_SHIFTS = 3 * np.arange(SENSORS)  # 8 tie-break offsets of 3 bits each from one draw
+_OWN_DIRECTION = np.arange(SENSORS)[None, :]
+
+
+@dataclass(slots=True)
+class StageInput:
+    """What a method sees for the M robots whose stage begins (arrays (M, ...)).
+
+    The surroundings (ranges ... course) are filled only for methods with
+    ``uses_surroundings``: the others never read them, and a stage begins on
+    most ticks of a crowded swarm, so skipping them matters.
+    """
+
+    rows: np.ndarray
+    """Batch rows (M,) int."""
+    block: np.ndarray
+    """Robot within the collision radius per sensor (M, 8) bool."""
+    sensor_state: np.ndarray
+    """Per-sensor states (M, 8) int (binary, or extended for modular/extended)."""
+    full_state: np.ndarray
+    """Full boolean state (M,) int in 0..255."""
+    uniforms: np.ndarray
+    """The robot's own uniforms (M, 4) in [0, 1)."""
+    ranges: np.ndarray | None = None
+    """Sensor ranges (M, 8) m."""
+    kinds: np.ndarray | None = None
+    """Sensed kinds (M, 8)."""
+    neighbour_state: np.ndarray | None = None
+    """Sensed robots' LED states (M, 8)."""
+    carrying: np.ndarray | None = None
+    """Carrying a puck (M,) bool."""
+    course: np.ndarray | None = None
+    """The foraging course relative to the heading (M,) rad (Aggression's 'hold')."""
+
+
+@dataclass(slots=True)
+class Choice:
+    """A method's decision for M robots."""
+
+    action: np.ndarray
+    """Chosen action (M,) int (heading index, or algorithm index)."""
+    heading: np.ndarray
+    """The action's heading relative to the robot's heading (M,) rad."""
+    distribution: np.ndarray
+    """The distribution the action was drawn from (M, A)."""
+    greedy: np.ndarray
+    """Whether the action is greedy for the learner (M,) bool (R-learning's rho)."""
+    votes: np.ndarray | None = None
+    """Per-sensor learners' votes (M, 8) int, modular only."""
+
+
+@dataclass(slots=True)
+class Transition:
+    """A finished stage (s_k, a_k, reward, s_{k+1}) for M robots."""
+
+    rows: np.ndarray
+    sensor_state: np.ndarray
+    full_state: np.ndarray
+    action: np.ndarray
+    votes: np.ndarray
+    greedy: np.ndarray
+    reward: np.ndarray
+    """The configured reward (M,), its own convention (ei: a cost)."""
+    utility: np.ndarray
+    """What the learner maximises (M,)."""
+    duration: np.ndarray
+    """tau = C + P (M,) s."""
+    next_full_state: np.ndarray
+
+
+class Method:
+    """Base of the methods: no learner, no state."""
+
+    name = ""
+    action_space = "vectorial"
+    actions = actions.VECTORIAL_ACTIONS
+    per_sensor = False
+    uses_surroundings = False
+
+    def __init__(self, config: RobotConfig, robots: int) -> None:
+        self.config = config
+        self.robots = robots
+
+    def learner_arrays(self) -> dict[str, np.ndarray]:
+        """Learner state by name (empty for non-learning methods)."""
+        return {}
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        """The action for each robot of `stage`."""
+        raise NotImplementedError
+
+    def learn(self, done: Transition) -> None:
+        """Update the learner(s) with finished stages (no-op without a learner)."""
+
+
+class RandomMethod(Method):
+    """A uniformly random heading of the 8."""
+
+    name = "random"
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        m = len(stage.rows)
+        action = offsets_from_uniform(stage.uniforms[:, 1], self.actions)
+        dist = np.full((m, self.actions), 1.0 / self.actions)
+        heading = actions.vectorial_heading(action)
+        return Choice(action, heading, dist, np.zeros(m, dtype=bool))
+
+
+class DynamicWindowMethod(Method):
+    """The free sector closest to the current heading (no learning)."""
+
+    name = "dynamic_window"
+    uses_surroundings = True
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        m = len(stage.rows)
+        action = actions.dynamic_window(
+            stage.ranges, self.config.avoidance.dynamic_window_clearance
+        )
+        dist = np.zeros((m, self.actions))
+        dist[np.arange(m), action] = 1.0
+        return Choice(action, actions.vectorial_heading(action), dist, np.ones(m, dtype=bool))
+
+
+class ModularMethod(Method):
+    """The paper's method: one CT-UCB1 learner per sensor, fused by the council."""
+
+    name = "modular"
+    per_sensor = True
+
+    def __init__(self, config: RobotConfig, robots: int) -> None:
+        super().__init__(config, robots)
+        states = STATES_PER_SENSOR[config.method.state]
+        self.learner = CTUCB1(
+            robots, SENSORS, states, self.actions, config.ucb.rate, config.ucb.exploration
+        )
+        self.kernel = council.kernel(config.council.sigma, config.council.sigma_unit)
+        self.per_time = not rewards.is_rate(config.reward)
+
+    def learner_arrays(self) -> dict[str, np.ndarray]:
+        return self.learner.arrays()
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        # 8 tie-break offsets in 0..7 from one draw: 3 bits each
+        bits = (stage.uniforms[:, 2] * 2**24).astype(np.int64)
+        offsets = (bits[:, None] >> _SHIFTS) & 7
+        chosen = self.learner.choose(stage.rows, stage.sensor_state, offsets, greedy=not learning)
+        # a clear sensor's learner recommends its own direction (paper Section 4.1)
+        votes = np.where(stage.block, chosen, _OWN_DIRECTION)
+        dist = council.distribution(votes, self.kernel)
+        action = council.sample(dist, stage.uniforms[:, 3])
+        heading = actions.vectorial_heading(action)
+        return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)
+
+    def learn(self, done: Transition) -> None:
+        # the stage's reward goes to all 8 learners, no credit assignment
+        # credit "executed": one arm, the action taken, for all 8 learners
+        executed = self.config.council.credit == "executed"
+        arms = done.action[:, None] if executed else done.votes
+        sample = done.utility / done.duration if self.per_time else done.utility
+        self.learner.update(done.rows, done.sensor_state, arms, sample)
+
+
+class _FullStateMethod(Method):
+    """Shared by the learners over the 256 full boolean states."""
+
+    epsilon = 0.0
+
+    def learner_arrays(self) -> dict[str, np.ndarray]:
+        return self.learner.arrays()
+
+    def _choose(self, stage: StageInput, learning: bool) -> tuple:
+        eps = self.epsilon if learning else 0.0
+        return self.learner.choose(stage.rows, stage.full_state, eps, stage.uniforms[:, :3])
+
+
+class RLearningMethod(_FullStateMethod):
+    """R-learning over 256 states choosing among the 8 headings."""
+
+    name = "r_learning"
+
+    def __init__(self, config: RobotConfig, robots: int) -> None:
+        super().__init__(config, robots)
+        cfg = config.r_learning
+        self.epsilon = cfg.epsilon
+        self.learner = RLearning(
+            robots, FULL_STATES, self.actions, cfg.alpha, cfg.beta, cfg.myopic
+        )
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        action, greedy, dist = self._choose(stage, learning)
+        return Choice(action, actions.vectorial_heading(action), dist, greedy)
+
+    def learn(self, done: Transition) -> None:
+        self.learner.update(
+            done.rows,
+            done.full_state,
+            done.action,
+            done.utility,
+            done.next_full_state,
+            done.greedy,
+        )
+
+
+class QLearningCTMethod(_FullStateMethod):
+    """Continuous-time Q-learning over 256 states choosing among the 8 headings."""
+
+    name = "q_learning_ct"
+
+    def __init__(self, config: RobotConfig, robots: int) -> None:
+        super().__init__(config, robots)
+        cfg = config.q_learning_ct
+        self.epsilon = cfg.epsilon
+        self.learner = QLearningCT(robots, FULL_STATES, self.actions, cfg.lam, cfg.discount_rate)
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        action, greedy, dist = self._choose(stage, learning)
+        return Choice(action, actions.vectorial_heading(action), dist, greedy)
+
+    def learn(self, done: Transition) -> None:
+        self.learner.update(
+            done.rows,
+            done.full_state,
+            done.action,
+            done.utility,
+            done.next_full_state,
+            done.duration,
+        )
+
+
+class RLearningAlgorithmicMethod(RLearningMethod):
+    """R-learning over 256 states choosing among Repel, Dynamic Window and Aggression."""
+
+    name = "r_learning_algorithmic"
+    action_space = "algorithmic"
+    uses_surroundings = True
+    actions = len(actions.ALGORITHMS)
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        action, greedy, dist = self._choose(stage, learning)
+        heading = actions.algorithmic_heading(
+            action,
+            stage.block,
+            stage.ranges,
+            stage.kinds,
+            stage.neighbour_state,
+            stage.carrying,
+            stage.course,
+            stage.uniforms[:, 3],
+            self.config.avoidance.dynamic_window_clearance,
+        )
+        return Choice(action, heading, dist, greedy)
+
+
+METHOD_CLASSES: dict[str, type[Method]] = {
+    cls.name: cls
+    for cls in (
+        RandomMethod,
+        DynamicWindowMethod,
+        ModularMethod,
+        RLearningMethod,
+        QLearningCTMethod,
+        RLearningAlgorithmicMethod,
+    )
+}
+
+
+def make_method(config: RobotConfig, robots: int) -> Method:
+    """The configured method for a batch of `robots`."""
+    if config.method.state == "extended" and config.method.name != "modular":
+        raise ValueError(
+            f"method.state 'extended' is only for the modular method, not {config.method.name!r}"
+            " (a full extended state would need 9^8 = 43,046,721 states)"
+        )
+    return METHOD_CLASSES[config.method.name](config, robots)

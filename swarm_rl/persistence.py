@@ -1,0 +1,211 @@
+"""Saving and loading a robot batch's learner state: a versioned ``.npz`` file.
+
+Format ``swarm_rl.robot_state``, version 1: a NumPy ``.npz`` archive (zip,
+no pickled objects) holding
+
+- ``header``: a 0-d unicode array with a JSON object:
+  ``format`` ("swarm_rl.robot_state"), ``version`` (1), ``method``,
+  ``state`` (the state representation: "binary", "extended", or "full" for
+  the 256-state learners, "none" for methods without a learner),
+  ``action_space``, ``actions`` (A), ``robots`` (B rows), ``seeds`` and
+  ``robot_ids`` (B each), ``runtime`` (whether the runtime arrays are
+  present), ``ticks`` (control ticks run, the whole random state),
+  ``learning``, ``arrays`` ({name: {"shape", "dtype"}} of every array) and
+  ``config`` (the full robot configuration, for provenance);
+- ``learner/<name>``: the learner's tables, first axis the B robots (CT-UCB1:
+  values, counts, rate_min, rate_max; R-learning: values, rho; CT Q-learning:
+  values);
+- ``runtime/<name>`` (optional): the foraging and stage state, to resume a
+  run exactly where it stopped.
+
+A file that is not such an archive, is damaged (zip CRC), has another format
+or version, another method, state representation or action count, or
+arrays of other shapes or types raises `LearnerStateError` naming the file
+and what differs. Nothing is loaded partially: every check runs first.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import zipfile
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .robot import RobotBatch
+
+FORMAT = "swarm_rl.robot_state"
+VERSION = 1
+
+
+class LearnerStateError(ValueError):
+    """A learner state file cannot be used; the message says which file and why."""
+
+
+def state_representation(batch: RobotBatch) -> str:
+    """The state representation name stored in the header."""
+    name = batch.config.method.name
+    if name == "modular":
+        return batch.config.method.state
+    if name in ("random", "dynamic_window"):
+        return "none"
+    return "full"
+
+
+def _describe(arrays: dict[str, np.ndarray]) -> dict:
+    return {k: {"shape": list(v.shape), "dtype": v.dtype.str} for k, v in arrays.items()}
+
+
+def save(batch: RobotBatch, path: str | os.PathLike[str], *, runtime: bool = True) -> None:
+    """Write `batch`'s learner state (and runtime state, if `runtime`) to `path`."""
+    path = Path(path)
+    arrays = {f"learner/{k}": v for k, v in batch.learner_arrays().items()}
+    if runtime:
+        arrays.update({f"runtime/{k}": v for k, v in batch.runtime.items()})
+    header = {
+        "format": FORMAT,
+        "version": VERSION,
+        "method": batch.config.method.name,
+        "state": state_representation(batch),
+        "action_space": batch.method.action_space,
+        "actions": batch.method.actions,
+        "robots": batch.size,
+        "seeds": batch.streams.seeds.tolist(),
+        "robot_ids": batch.robot_ids.tolist(),
+        "runtime": runtime,
+        "ticks": batch.streams.ticks,
+        "learning": batch.learning,
+        "arrays": _describe(arrays),
+        "config": batch.config.model_dump(mode="json"),
+    }
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as handle:
+        np.savez_compressed(handle, header=np.array(json.dumps(header)), **arrays)
+    os.replace(tmp, path)
+
+
+def read(path: str | os.PathLike[str]) -> tuple[dict, dict[str, np.ndarray]]:
+    """The header and arrays of a state file, checked for format, version and consistency."""
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            data = {name: archive[name] for name in archive.files}
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
+        raise LearnerStateError(f"{path}: not a readable learner state file: {error}") from None
+    if "header" not in data:
+        raise LearnerStateError(f"{path}: no header: not a {FORMAT} file")
+    try:
+        header = json.loads(str(data.pop("header")))
+    except json.JSONDecodeError as error:
+        raise LearnerStateError(f"{path}: damaged header: {error}") from None
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        raise LearnerStateError(f"{path}: not a {FORMAT} file")
+    if header.get("version") != VERSION:
+        raise LearnerStateError(
+            f"{path}: format version {header.get('version')!r}, this code reads {VERSION}"
+        )
+    described = header.get("arrays", {})
+    if set(described) != set(data):
+        raise LearnerStateError(f"{path}: arrays {sorted(data)} differ from the header's list")
+    for name, meta in described.items():
+        arr = data[name]
+        if list(arr.shape) != meta["shape"] or arr.dtype.str != meta["dtype"]:
+            raise LearnerStateError(
+                f"{path}: array {name} is {arr.dtype.str}{list(arr.shape)}, header says "
+                f"{meta['dtype']}{meta['shape']}"
+            )
+    return header, data
+
+
+def _check_compatible(batch: RobotBatch, header: dict, path: object) -> None:
+    expected = {
+        "method": batch.config.method.name,
+        "state": state_representation(batch),
+        "action_space": batch.method.action_space,
+        "actions": batch.method.actions,
+    }
+    for key, want in expected.items():
+        if header.get(key) != want:
+            raise LearnerStateError(
+                f"{path}: {key} is {header.get(key)!r} in the file, this robot batch has {want!r}"
+            )
+
+
+def _source_rows(batch: RobotBatch, header: dict, rows: np.ndarray | None, path: object):
+    count = header["robots"]
+    if rows is None:
+        if count != batch.size:
+            raise LearnerStateError(
+                f"{path}: holds {count} robots, this batch has {batch.size}; pass rows= to pick"
+            )
+        return np.arange(count)
+    rows = np.asarray(rows, dtype=np.int64).reshape(-1)
+    if rows.shape != (batch.size,) or (rows < 0).any() or (rows >= count).any():
+        raise LearnerStateError(
+            f"{path}: rows must give, for each of this batch's {batch.size} robots, a row in "
+            f"0..{count - 1} of the file; got {rows.tolist()}"
+        )
+    return rows
+
+
+def load(
+    batch: RobotBatch,
+    path: str | os.PathLike[str],
+    *,
+    policy_only: bool = False,
+    rows: np.ndarray | None = None,
+) -> None:
+    """Load `path` into `batch`.
+
+    Full load (default): the learner and runtime state, to resume the same
+    robots (same seeds and ids) exactly where the file was saved. The
+    learning flag is the caller's (`batch.learning`), not the file's; the
+    header records the one the file was saved with.
+
+    ``policy_only=True``: only the learner tables; `rows` (B,) then says
+    which file row each of this batch's robots takes (e.g. ``rows=[3]``
+    puts robot 3's learned policy on a single robot).
+    """
+    header, data = read(path)
+    _check_compatible(batch, header, path)
+    source = _source_rows(batch, header, rows, path)
+    learner = batch.learner_arrays()
+    for name, target in learner.items():
+        key = f"learner/{name}"
+        if key not in data:
+            raise LearnerStateError(f"{path}: no learner array {name!r}")
+        if data[key].shape[1:] != target.shape[1:] or data[key].dtype != target.dtype:
+            raise LearnerStateError(
+                f"{path}: learner array {name} is {data[key].dtype}{data[key].shape[1:]} per "
+                f"robot, this batch has {target.dtype}{target.shape[1:]}"
+            )
+    if not policy_only:
+        _check_resume(batch, header, data, rows, path)
+    for name, target in learner.items():
+        target[...] = data[f"learner/{name}"][source]
+    if not policy_only:
+        for name, target in batch.runtime.items():
+            target[...] = data[f"runtime/{name}"]
+        batch.streams.seek(header["ticks"])
+
+
+def _check_resume(batch, header, data, rows, path) -> None:
+    if not header.get("runtime"):
+        raise LearnerStateError(f"{path}: holds no runtime state; load it with policy_only=True")
+    if rows is not None:
+        raise LearnerStateError(f"{path}: rows= applies only with policy_only=True")
+    same = (
+        header["seeds"] == batch.streams.seeds.tolist()
+        and header["robot_ids"] == batch.robot_ids.tolist()
+    )
+    if not same:
+        raise LearnerStateError(
+            f"{path}: saved for other robots (seeds/ids differ); resume needs the same robots, "
+            "or load with policy_only=True"
+        )
+    for name, target in batch.runtime.items():
+        arr = data.get(f"runtime/{name}")
+        if arr is None or arr.shape != target.shape or arr.dtype != target.dtype:
+            raise LearnerStateError(f"{path}: runtime array {name!r} missing or of another shape")

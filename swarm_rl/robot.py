@@ -1,0 +1,326 @@
+"""The robot core: a batch of B foraging robots with their collision-avoidance method.
+
+`RobotBatch.act(observation) -> Command` runs one control tick for every
+row. Rows are robots; in experiments they are flat and world-major (row
+``w * N + i`` is robot i of world w), and a ROS controller is a batch of one.
+
+Tick order, per robot (all rows at once, as arrays):
+
+1. sense: sensors blocked by a robot within the collision radius;
+2. stage bookkeeping: the running stage's collision time C ends at the first
+   tick the robot is clear; an avoidance action ends ``action_time`` after
+   its stage began;
+3. a robot that is not executing an avoidance action and is blocked begins a
+   new stage: the previous stage is closed (C, P, reward), the learner
+   updated (learning on), the method asked for an action (only these rows);
+4. steering: avoiding robots turn to their action's heading; the others
+   forage (wander, or head for the nearest base when carrying; a wall within
+   the collision radius ahead turns them back at a random angle);
+5. a heading controller turns the target heading into (linear, angular),
+   and the LEDs show searching (1), carrying (2) or avoiding (3).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim_world.types import Command
+
+from . import persistence
+from .config import RobotConfig
+from .methods import StageInput, make_method
+from .records import Decisions, StageCounters
+from .rng import RobotStreams
+from .stages import StageBook
+from .states import (
+    KIND_ROBOT,
+    KIND_WALL,
+    SENSORS,
+    binary_states,
+    extended_states,
+    full_state,
+    robots_in_collision,
+)
+
+LED_SEARCHING, LED_AVOIDING = 1, 3  # carrying: LED_SEARCHING + 1 = 2
+
+
+@dataclass(frozen=True)
+class ArenaGeometry:
+    """What a robot knows of the arena: its side and the home bases."""
+
+    side: float
+    """Side of the square arena, m."""
+    base_centres: np.ndarray
+    """(K, 2) bases' centres in the arena frame, m."""
+    base_radii: np.ndarray
+    """(K,) bases' radii, m."""
+
+    def __post_init__(self) -> None:
+        centres = np.asarray(self.base_centres, dtype=float).reshape(-1, 2)
+        radii = np.asarray(self.base_radii, dtype=float).reshape(-1)
+        if len(centres) == 0 or len(centres) != len(radii):
+            raise ValueError(
+                f"arena geometry: need K >= 1 base centres (K, 2) and radii (K,), got "
+                f"{np.shape(self.base_centres)} and {np.shape(self.base_radii)}"
+            )
+        if not self.side > 0:
+            raise ValueError(f"arena geometry: side must be positive, got {self.side!r}")
+        object.__setattr__(self, "base_centres", centres)
+        object.__setattr__(self, "base_radii", radii)
+
+    @classmethod
+    def from_arena(cls, arena: object) -> ArenaGeometry:
+        """From a `sim_world.config.ArenaConfig` (or any object with its three members)."""
+        return cls(float(arena.side), arena.base_centres(), arena.base_radii())
+
+
+def _wrap(angle: np.ndarray) -> np.ndarray:
+    return (angle + np.pi) % (2.0 * np.pi) - np.pi
+
+
+class RobotBatch:
+    """B robots' foraging and collision avoidance, as arrays.
+
+    Per tick: ``command = batch.act(observation)``; afterwards `decisions`
+    holds the stages that began in that tick (or None). `learning` may be
+    switched at any time (off: greedy, no updates). `counters()` gives each
+    robot's stage statistics, `reset_counters()` restarts them;
+    `learner_arrays()` exposes the learner's tables; `save` / `load` write
+    and read them (`swarm_rl.persistence`).
+
+    Args:
+        config: the robot settings (method, reward, learner parameters).
+        geometry: the arena's side and bases.
+        seeds: (B,) root seed of each row's world.
+        robot_ids: (B,) each row's robot index in its world (its stream is
+            ``sim_world.seeding.robot_stream(seed, id)``).
+        learning: learning phase (True) or frozen greedy evaluation (False).
+    """
+
+    def __init__(
+        self,
+        config: RobotConfig,
+        geometry: ArenaGeometry,
+        seeds: np.ndarray,
+        robot_ids: np.ndarray,
+        *,
+        learning: bool = True,
+    ) -> None:
+        self.config = config
+        self.geometry = geometry
+        self.streams = RobotStreams(seeds, robot_ids)
+        self.robot_ids = self.streams.robot_ids
+        self.size = len(self.robot_ids)
+        if self.size == 0:
+            raise ValueError("a robot batch needs at least one robot")
+        self.method = make_method(config, self.size)
+        self.learning = bool(learning)
+        self.decisions: Decisions | None = None
+        """The stages that began during the last `act`, or None when none did."""
+        fc = config.foraging
+        self._dt = fc.control_period
+        self._action_ticks = max(1, round(config.avoidance.action_time / self._dt))
+        self._escape_ticks = max(1, round(fc.wall_escape_time / self._dt))
+        self._turn_limit = np.radians(fc.turn_in_place_deg)
+        self._radius = fc.collision_radius
+        self._wander_p = fc.wander_turn_probability
+        self._wander_turn = np.radians(fc.wander_max_turn_deg)
+        self._wall_spread = np.radians(fc.wall_spread_deg)
+        self._w_max = fc.max_angular_speed
+        self._extended = config.method.name == "modular" and config.method.state == "extended"
+        self._init_state()
+
+    @classmethod
+    def for_worlds(
+        cls,
+        config: RobotConfig,
+        geometry: ArenaGeometry,
+        seeds: list[int] | np.ndarray,
+        robots: int,
+        *,
+        learning: bool = True,
+    ) -> RobotBatch:
+        """The robots of len(seeds) worlds of `robots` each, rows world-major."""
+        seeds = np.asarray(seeds, dtype=np.int64)
+        rows_seed = np.repeat(seeds, robots)
+        rows_id = np.tile(np.arange(robots), len(seeds))
+        return cls(config, geometry, rows_seed, rows_id, learning=learning)
+
+    def _init_state(self) -> None:
+        b = self.size
+        self._book = StageBook(b, self._dt, self.config.reward)
+        foraging = {
+            "started": np.zeros(1, dtype=bool),
+            "target": np.zeros(b),
+            "avoiding": np.zeros(b, dtype=bool),
+            "avoid_end": np.zeros(b, dtype=np.int64),
+            "hold_end": np.full(b, -1, dtype=np.int64),
+        }
+        self._started, self._target = foraging["started"], foraging["target"]
+        self._avoiding, self._avoid_end = foraging["avoiding"], foraging["avoid_end"]
+        self._hold_end = foraging["hold_end"]
+        self.runtime: dict[str, np.ndarray] = {**foraging, **self._book.arrays}
+        """Everything besides the learner that `save` keeps to resume a run exactly."""
+
+    # ------------------------------------------------------------------ reporting
+
+    def counters(self) -> StageCounters:
+        """Per-robot stage statistics since the last `reset_counters` (copies)."""
+        return self._book.counters()
+
+    def reset_counters(self) -> None:
+        """Start the counters afresh (e.g. when the evaluation phase begins)."""
+        self._book.reset_counters()
+
+    def learner_arrays(self) -> dict[str, np.ndarray]:
+        """The learner's tables by name, arrays (B, ...) (empty for non-learning methods)."""
+        return self.method.learner_arrays()
+
+    # ------------------------------------------------------------------ persistence
+
+    def save(self, path: str, *, runtime: bool = True) -> None:
+        """Write the learner state (and, with `runtime`, everything needed to resume)."""
+        persistence.save(self, path, runtime=runtime)
+
+    def load(
+        self, path: str, *, policy_only: bool = False, rows: np.ndarray | None = None
+    ) -> None:
+        """Read a file written by `save`; see `swarm_rl.persistence.load`."""
+        persistence.load(self, path, policy_only=policy_only, rows=rows)
+
+    # ------------------------------------------------------------------ the tick
+
+    def _check(self, obs: object) -> tuple:
+        b = self.size
+        # the robot reads its sensors at float32 precision, as the ROS messages carry
+        # them: in-process and ROS runs then see bit-identical readings
+        ranges = np.asarray(obs.ranges).astype(np.float32)
+        kinds = np.asarray(obs.kinds)
+        pose = np.asarray(obs.pose)
+        carrying = np.asarray(obs.carrying, dtype=bool)
+        if ranges.shape != (b, SENSORS) or kinds.shape != (b, SENSORS):
+            raise ValueError(
+                f"observation: ranges {ranges.shape} and kinds {kinds.shape} must be ({b}, 8)"
+            )
+        for name in ("neighbour_heading", "neighbour_state"):
+            if np.shape(getattr(obs, name)) != (b, SENSORS):
+                raise ValueError(
+                    f"observation: {name} {np.shape(getattr(obs, name))} must be ({b}, 8)"
+                )
+        if pose.shape != (b, 3) or carrying.shape != (b,):
+            raise ValueError(
+                f"observation: pose {pose.shape} must be ({b}, 3), carrying {carrying.shape} "
+                f"({b},)"
+            )
+        tick = int(obs.tick)
+        expected = tick * self._dt
+        # the first row stands for all: a world's rows share one clock
+        if abs(float(np.ravel(obs.time)[0]) - expected) > 1e-6 * max(1.0, expected):
+            raise ValueError(
+                f"observation time {obs.time} s at tick {tick} does not match the robot's "
+                f"control period {self._dt} s (foraging.control_period must equal the world's dt)"
+            )
+        return tick, ranges, kinds, pose, carrying
+
+    def act(self, obs: object) -> Command:
+        """One control tick: the command (B rows) answering `obs` (an `Observation`)."""
+        tick, ranges, kinds, pose, carrying = self._check(obs)
+        u = self.streams.next()
+        theta = pose[:, 2]
+        if not self._started[0]:
+            self._target[:] = theta
+            self._started[0] = True
+        near = ranges <= self._radius
+        block = near & (kinds == KIND_ROBOT)
+        any_block = np.logical_or.reduce(block, axis=1)
+        self._book.note_clear(tick, any_block)
+        self._avoiding &= tick < self._avoid_end
+        home = self._home_heading(pose)
+        starts = any_block & ~self._avoiding
+        self.decisions = None
+        if starts.any():
+            rows = np.flatnonzero(starts)
+            self._begin_stages(rows, tick, obs, block, ranges, kinds, carrying, theta, home, u)
+        self._steer(tick, near & (kinds == KIND_WALL), carrying, theta, home, u)
+        return self._control(theta, carrying)
+
+    def _home_heading(self, pose: np.ndarray) -> np.ndarray:
+        """Absolute heading (B,) rad from each robot to its nearest base."""
+        centres = self.geometry.base_centres
+        if len(centres) == 1:
+            return np.arctan2(centres[0, 1] - pose[:, 1], centres[0, 0] - pose[:, 0])
+        diff = centres[None, :, :] - pose[:, None, :2]
+        nearest = np.einsum("bkd,bkd->bk", diff, diff).argmin(axis=1)
+        d = diff[np.arange(len(diff)), nearest]
+        return np.arctan2(d[:, 1], d[:, 0])
+
+    def _steer(self, tick, wall_near, carrying, theta, home, u) -> None:
+        """Foraging target headings of the robots not executing an avoidance action.
+
+        wall_near (B, 8): a wall within the collision radius per sensor.
+        """
+        free = ~self._avoiding & (tick >= self._hold_end)
+        wander = free & (u[:, 0] < self._wander_p) & ~carrying
+        turn = u[:, 1] * (2.0 * self._wander_turn) - self._wander_turn
+        target = self._target + turn * wander
+        target = np.where(free & carrying, home, target)
+        # only walls ahead (sensors 7, 0, 1) turn the robot back
+        wall = free & (wall_near[:, 0] | wall_near[:, 1] | wall_near[:, 7])
+        if wall.any():
+            # walls never start a stage: turn back into the arena at a random angle
+            back = theta + np.pi + u[:, 1] * (2.0 * self._wall_spread) - self._wall_spread
+            target = np.where(wall, back, target)
+            self._hold_end[wall] = tick + self._escape_ticks
+        self._target[:] = _wrap(target)
+
+    def _control(self, theta: np.ndarray, carrying: np.ndarray) -> Command:
+        error = _wrap(self._target - theta)
+        fc = self.config.foraging
+        angular = np.minimum(np.maximum(fc.heading_gain * error, -self._w_max), self._w_max)
+        linear = (np.abs(error) <= self._turn_limit) * fc.cruise_speed
+        led = np.where(self._avoiding, LED_AVOIDING, carrying + LED_SEARCHING).astype(np.uint8)
+        return Command(linear=linear, angular=angular, led=led)
+
+    def _begin_stages(self, rows, tick, obs, block, ranges, kinds, carrying, theta, home, u):
+        """Close the running stage of `rows`, learn from it, and choose their actions."""
+        cfg = self.config
+        bl = block[rows]
+        heading_nb = np.asarray(obs.neighbour_heading)[rows].astype(np.float32).astype(float)
+        sensor_state = extended_states(bl, heading_nb) if self._extended else binary_states(bl)
+        full = full_state(bl)
+        previous = self._book.close(rows, tick, full, self.method, self.learning)
+        stage_in = StageInput(rows, bl, sensor_state, full, u[rows, 2:6])
+        if self.method.uses_surroundings:
+            stage_in.ranges = ranges[rows]
+            stage_in.kinds = kinds[rows]
+            stage_in.neighbour_state = np.asarray(obs.neighbour_state)[rows]
+            stage_in.carrying = carrying[rows]
+            course = np.where(carrying[rows], home[rows], self._target[rows]) - theta[rows]
+            stage_in.course = _wrap(course)
+        choice = self.method.decide(stage_in, self.learning)
+        n = robots_in_collision(bl, heading_nb)
+        self.decisions = Decisions(
+            tick=tick,
+            time=tick * self._dt,
+            method=cfg.method.name,
+            action_space=self.method.action_space,
+            learning=self.learning,
+            rows=rows,
+            robot_ids=self.robot_ids[rows],
+            stage=self._book.stage[rows],
+            sensor_state=sensor_state,
+            full_state=full,
+            votes=choice.votes,
+            distribution=choice.distribution,
+            action=choice.action,
+            robots_in_collision=n,
+            **previous,
+        )
+        self._book.begin(rows, tick, sensor_state, full, choice, n)
+        self._avoiding[rows] = True
+        self._avoid_end[rows] = tick + self._action_ticks
+        self._hold_end[rows] = tick
+        self._target[rows] = _wrap(theta[rows] + choice.heading)

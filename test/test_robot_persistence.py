@@ -1,0 +1,152 @@
+"""Saving and loading learner state: resume exactly, move a policy, reject bad files."""
+
+from __future__ import annotations
+
+import json
+import zipfile
+
+import numpy as np
+import pytest
+
+from sim_world.configio import with_overrides
+from swarm_rl.config import RobotConfig
+from swarm_rl.persistence import LearnerStateError, read
+from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.testing import clear_observation, sense
+
+GEOMETRY = ArenaGeometry(1.2247, [[0.3, 0.3], [0.9, 0.9]], [0.15, 0.15])
+ROBOTS = 3
+
+
+def observation(tick: int):
+    """A scripted, command-independent sensor sequence with frequent collisions."""
+    obs = clear_observation(ROBOTS, tick)
+    rng = np.random.default_rng(tick)
+    obs.pose[:, 0] = 0.2 + 0.05 * np.arange(ROBOTS)
+    obs.pose[:, 2] = rng.uniform(-np.pi, np.pi, ROBOTS)
+    obs.carrying[:] = (tick // 50 + np.arange(ROBOTS)) % 2 == 1
+    for row in range(ROBOTS):
+        if rng.random() < 0.3:
+            sense(obs, row, int(rng.integers(8)), 0.03, heading=rng.uniform(-3, 3), led=2)
+        if rng.random() < 0.1:
+            sense(obs, row, int(rng.integers(8)), 0.01, kind=2)
+    return obs
+
+
+def drive(batch: RobotBatch, ticks: range) -> list[np.ndarray]:
+    out = []
+    for tick in ticks:
+        cmd = batch.act(observation(tick))
+        out.append(np.concatenate([cmd.linear, cmd.angular, cmd.led.astype(float)]))
+    return out
+
+
+def make(method: str = "modular", **over) -> RobotBatch:
+    config = with_overrides(RobotConfig(), {"method.name": method, **over})
+    return RobotBatch(config, GEOMETRY, [5] * ROBOTS, np.arange(ROBOTS))
+
+
+@pytest.mark.parametrize(
+    "method", ["modular", "r_learning", "q_learning_ct", "r_learning_algorithmic", "random"]
+)
+def test_save_load_continue_gives_the_same_future(tmp_path, method):
+    straight = make(method)
+    drive(straight, range(0, 300))  # 300 ticks: not a multiple of the 256-tick RNG block
+    path = tmp_path / "state.npz"
+    straight.save(path)
+    future = drive(straight, range(300, 700))
+    resumed = make(method)
+    resumed.load(path)
+    assert np.array_equal(np.array(drive(resumed, range(300, 700))), np.array(future))
+    for name, arr in straight.learner_arrays().items():
+        assert np.array_equal(arr, resumed.learner_arrays()[name])
+    assert np.array_equal(straight.counters().completed, resumed.counters().completed)
+
+
+def test_policy_moves_to_another_robot(tmp_path):
+    trained = make()
+    drive(trained, range(0, 500))
+    path = tmp_path / "policy.npz"
+    trained.save(path, runtime=False)
+    single = RobotBatch(trained.config, GEOMETRY, [9], [0], learning=False)
+    single.load(path, policy_only=True, rows=[2])
+    for name, arr in single.learner_arrays().items():
+        assert np.array_equal(arr[0], trained.learner_arrays()[name][2])
+    with pytest.raises(LearnerStateError, match="no runtime state"):
+        make().load(path)
+
+
+def test_header_describes_the_file(tmp_path):
+    batch = make(**{"method.state": "extended"})
+    batch.save(tmp_path / "s.npz")
+    header, arrays = read(tmp_path / "s.npz")
+    assert header["format"] == "swarm_rl.robot_state" and header["version"] == 1
+    assert (header["method"], header["state"], header["actions"]) == ("modular", "extended", 8)
+    assert header["arrays"]["learner/values"]["shape"] == [ROBOTS, 8, 9, 8]
+    assert arrays["learner/values"].shape == (ROBOTS, 8, 9, 8)
+
+
+def test_other_method_is_an_error(tmp_path):
+    make("r_learning").save(tmp_path / "r.npz")
+    with pytest.raises(LearnerStateError, match="method is 'r_learning' in the file"):
+        make("q_learning_ct").load(tmp_path / "r.npz")
+
+
+def test_other_state_size_is_an_error(tmp_path):
+    make().save(tmp_path / "b.npz")
+    with pytest.raises(LearnerStateError, match="state is 'binary' in the file"):
+        make(**{"method.state": "extended"}).load(tmp_path / "b.npz")
+
+
+def test_other_batch_size_is_an_error(tmp_path):
+    make().save(tmp_path / "b.npz")
+    single = RobotBatch(RobotConfig(), GEOMETRY, [5], [0])
+    with pytest.raises(LearnerStateError, match="holds 3 robots, this batch has 1"):
+        single.load(tmp_path / "b.npz", policy_only=True)
+
+
+def test_other_robots_cannot_resume(tmp_path):
+    make().save(tmp_path / "b.npz")
+    other = RobotBatch(RobotConfig(), GEOMETRY, [6] * ROBOTS, np.arange(ROBOTS))
+    with pytest.raises(LearnerStateError, match="seeds/ids differ"):
+        other.load(tmp_path / "b.npz")
+
+
+def test_corrupt_files_are_errors(tmp_path):
+    good = tmp_path / "good.npz"
+    make().save(good)
+    data = bytearray(good.read_bytes())
+    truncated = tmp_path / "truncated.npz"
+    truncated.write_bytes(data[: len(data) // 2])
+    garbage = tmp_path / "garbage.npz"
+    garbage.write_bytes(b"not a zip at all")
+    for path in (truncated, garbage, tmp_path / "missing.npz"):
+        with pytest.raises(LearnerStateError, match="not a readable learner state file"):
+            make().load(path)
+
+
+def test_damaged_member_is_detected(tmp_path):
+    # store a member uncompressed, then flip a byte of its payload: the zip CRC catches it
+    batch = make()
+    arrays = {f"learner/{k}": v for k, v in batch.learner_arrays().items()}
+    header = {"format": "swarm_rl.robot_state", "version": 1}
+    path = tmp_path / "flip.npz"
+    np.savez(path, header=np.array(json.dumps(header)), **arrays)
+    data = bytearray(path.read_bytes())
+    with zipfile.ZipFile(path) as archive:
+        info = archive.getinfo("learner/values.npy")
+    data[info.header_offset + 200] ^= 0xFF
+    path.write_bytes(bytes(data))
+    with pytest.raises(LearnerStateError):
+        make().load(path)
+
+
+def test_wrong_version_and_format_are_errors(tmp_path):
+    for header, message in (
+        ({"format": "other"}, "not a swarm_rl.robot_state file"),
+        ({"format": "swarm_rl.robot_state", "version": 99}, "format version 99"),
+    ):
+        path = tmp_path / "h.npz"
+        np.savez(path, header=np.array(json.dumps(header)))
+        with pytest.raises(LearnerStateError, match=message):
+            make().load(path)
