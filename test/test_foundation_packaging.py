@@ -13,6 +13,8 @@ from catkin_pkg.package import parse_package
 
 ROOT = Path(__file__).resolve().parent.parent
 ROS_PACKAGES = ("sim_world", "swarm_rl")
+EXECUTABLES = {"sim_world": ["arena"], "swarm_rl": ["controller", "recorder"]}
+"""What users type after `ros2 run <package>`."""
 
 
 @pytest.fixture(autouse=True)
@@ -36,6 +38,7 @@ def test_every_shipped_executable_resolves_like_ros2_run(package: str) -> None:
     from ament_index_python.packages import get_package_prefix
 
     shipped = sorted(p.name for p in (ROOT / "resource" / "lib" / package).glob("*"))
+    assert shipped == EXECUTABLES[package]
     installed = Path(get_package_prefix(package), "lib", package)
     for name in shipped:
         path = installed / name

@@ -1,0 +1,154 @@
+"""Benchmark of the ROS swarm: simulated seconds per wall second, against a bare rclpy echo.
+
+``python bench/bench_ros.py [--robots 4 16 36] [--duration 60] [--json out.json]``
+
+For each N and layout (one process per robot, all robots hosted in one
+process) it runs the real swarm (arena + controllers, lockstep, no recorder)
+and the bare echo of the same topics, messages and QoS (bench/ros_echo.py),
+one after the other in the same invocation (``--repeat R`` alternates R runs
+of each and keeps the best of each, the machine being shared), and prints ticks per second,
+simulated seconds per wall second, the swarm's share of the echo's rate, and
+the peak memory (VmHWM) per controller process. Start-up (process launch and
+discovery) is excluded from the rates. It re-runs itself in a private network
+namespace when not in one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from launch_scripts import swarm  # noqa: E402
+from swarm_rl.ros import processes  # noqa: E402
+
+DT = 0.1
+
+
+def machine() -> dict[str, str]:
+    """CPU model, cores, versions and load of this machine."""
+    import numpy
+    import pymunk
+
+    cpu = re.search(r"model name\s*:\s*(.*)", Path("/proc/cpuinfo").read_text())
+    return {
+        "cpu": cpu.group(1) if cpu else platform.processor(),
+        "cores": str(os.cpu_count()),
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "pymunk": pymunk.version,
+        "load": Path("/proc/loadavg").read_text().split(" ", 3)[:3].__str__(),
+    }
+
+
+def peak_rss_mb(pid: int) -> float:
+    """Peak resident memory of process `pid`, MB (VmHWM)."""
+    status = Path(f"/proc/{pid}/status").read_text()
+    return int(re.search(r"VmHWM:\s*(\d+) kB", status).group(1)) / 1024
+
+
+def run_swarm(robots: int, hosted: bool, duration: float, work: Path) -> dict:
+    """One lockstep run of the real swarm; its rate and the controllers' peak memory."""
+    out = work / f"swarm_{robots}_{'hosted' if hosted else 'procs'}"
+    argv = ["--robots", str(robots), "--duration", str(duration), "--out", str(out)]
+    argv += ["--no-record", "--seed", "1"] + (["--hosted"] if hosted else [])
+    options = swarm._parser().parse_args(argv)
+    out.mkdir(parents=True)
+    group = processes.Group(out, processes.child_environment())
+    commands = swarm.commands(options)
+    for name, command in commands.items():
+        group.start(name, command)
+    memory: list[float] = []
+    while group.procs["arena"].poll() is None:
+        # the arena exits at the end of the duration; controllers live on until stopped
+        memory = [peak_rss_mb(p.pid) for n, p in group.procs.items() if n.startswith("controller")]
+        time.sleep(0.2)
+    group.stop_all(10.0)
+    summary = json.loads((out / "arena_summary.json").read_text())
+    rate = summary["ticks"] / summary["wall_seconds"]
+    return {"ticks_per_s": rate, "memory_mb": memory, "faults": summary["faults"]}
+
+
+def run_echo(robots: int, hosted: bool, ticks: int, work: Path) -> dict:
+    """The bare echo with the same layout; its rate."""
+    out = work / f"echo_{robots}_{'hosted' if hosted else 'procs'}"
+    out.mkdir(parents=True)
+    group = processes.Group(out, processes.child_environment())
+    echo = [sys.executable, str(ROOT / "bench" / "ros_echo.py")]
+    groups = [list(range(robots))] if hosted else [[i] for i in range(robots)]
+    for ids in groups:
+        group.start(f"robots_{ids[0]}", [*echo, "robots", "--ids", f"{ids[0]}-{ids[-1]}"])
+    group.start("world", [*echo, "world", "--robots", str(robots), "--ticks", str(ticks)])
+    code = group.wait("world", timeout=600)
+    group.stop_all(10.0)
+    lines = [ln for ln in (out / "world.log").read_text().splitlines() if ln.startswith("{")]
+    if code != 0 or not lines:
+        raise RuntimeError(f"echo failed: {(out / 'world.log').read_text()}")
+    return json.loads(lines[-1])
+
+
+def main() -> None:
+    """Run every configuration and print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--robots", type=int, nargs="+", default=[4, 16, 36])
+    parser.add_argument("--duration", type=float, default=60.0, help="simulated s per swarm run")
+    parser.add_argument("--layouts", nargs="+", default=["procs", "hosted"])
+    parser.add_argument(
+        "--repeat", type=int, default=1, help="runs of each, alternating; best kept"
+    )
+    parser.add_argument("--json", type=Path, help="also write the figures here")
+    options = parser.parse_args()
+    if not processes.network_isolated():
+        inner = [sys.executable, *sys.argv]
+        raise SystemExit(
+            subprocess.call(
+                ["unshare", "--net", "bash", "-c", "ip link set lo up && exec " + " ".join(inner)]
+            )
+        )
+    print("command:", " ".join([Path(sys.executable).name, *sys.argv]))
+    print("machine:", json.dumps(machine()))
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for robots in options.robots:
+            for layout in options.layouts:
+                hosted = layout == "hosted"
+                reals, echoes = [], []
+                for repeat in range(options.repeat):  # alternate, so both see the same load
+                    work = Path(tmp) / str(repeat)
+                    reals.append(run_swarm(robots, hosted, options.duration, work))
+                    echoes.append(run_echo(robots, hosted, round(options.duration / DT), work))
+                real = max(reals, key=lambda r: r["ticks_per_s"])
+                echo = max(e["ticks_per_s"] for e in echoes)
+                row = {"robots": robots, "layout": layout, **real, "echo_ticks_per_s": echo}
+                rows.append(row)
+                _print_row(row)
+    print("load after:", Path("/proc/loadavg").read_text().strip())
+    if options.json:
+        options.json.write_text(json.dumps({"machine": machine(), "rows": rows}, indent=1))
+
+
+def _print_row(row: dict) -> None:
+    rate, echo = row["ticks_per_s"], row["echo_ticks_per_s"]
+    memory = row["memory_mb"]
+    per = sum(memory) / len(memory) if memory else float("nan")
+    print(
+        f"N={row['robots']:3d} {row['layout']:6s} swarm {rate:7.1f} ticks/s = {rate * DT:6.1f}x "
+        f"real time | echo {echo:7.1f} ticks/s | swarm/echo {rate / echo:5.0%} | "
+        f"controller memory {per:6.1f} MB/process ({len(memory)} processes) | "
+        f"faults {row['faults'] or 'none'}",
+        flush=True,
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,17 @@
+# Settings of the ROS layer (sim_world/ros/settings.py documents every key).
+# Each is also a ROS parameter: arena.<key> on the arena node,
+# controller.<key> on a controller node.
+arena:
+  mode: lockstep          # lockstep | realtime (10 Hz wall clock)
+  command_timeout: 5.0    # wall s before a silent robot gets a zero command
+  resend_period: 0.5      # wall s before an unanswered observation is re-sent
+  startup_timeout: 120.0  # wall s to wait for every controller to be matched
+  duration: 0.0           # simulated s to run; 0 = until stopped
+  marker_period: 1.0      # simulated s between /world/markers
+  status_period: 1.0      # simulated s between /world/status
+  recorders: 0            # recorders to wait for before tick 0
+controller:
+  policy_in: ""           # learner state to load ("" = fresh)
+  policy_out: ""          # learner state to save ("" = never)
+  save_period: 60.0       # simulated s between saves; 0 = at exit only
+  learning: true

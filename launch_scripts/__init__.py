@@ -1,0 +1,1 @@
+"""Start a whole swarm run; ROS 2 launch files (*.launch.py) for real installs."""

@@ -1,0 +1,340 @@
+"""The arena node: the world core behind ROS 2 topics, one tick at a time.
+
+``ros2 run sim_world arena --robots 16 [--arena arena1] [--seed 0]``
+
+Every world setting is a read-only ROS parameter ``world.<key>`` and every
+setting of the node a parameter ``arena.<key>`` (generated from the
+configuration classes by `sim_world.ros.params`); set them with ``-p`` or a
+``--params-file``. Topics, QoS and the lockstep protocol: docs/ros.md and
+`sim_world.ros.lockstep`.
+
+Per tick k the node publishes, in this order: ``/clock`` (time k * dt), every
+robot's observation, then waits for the commands (lockstep) or for the next
+tick of the wall clock (realtime); it steps the world and publishes
+``/world/events`` for tick k; ``/world/markers`` and ``/world/status`` at
+their slower periods.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+from swarm_msgs.msg import RobotCommand, RobotObservation, WorldEvents
+from visualization_msgs.msg import MarkerArray
+
+from sim_world.config import WorldConfig, load_world_config
+from sim_world.configio import ConfigError, with_overrides
+from sim_world.ros import params, runtime, topics
+from sim_world.ros.conversions import (
+    CommandLimits,
+    ScanGeometry,
+    empty_observation,
+    events_message,
+    stamp,
+)
+from sim_world.ros.conversions import observation_message as to_message
+from sim_world.ros.lockstep import CommandCollector
+from sim_world.ros.markers import ArenaMarkers
+from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
+from sim_world.types import Command
+
+log = logging.getLogger("arena")
+DUPLICATE = "duplicate_controller"  # counted once per status period while it lasts
+DISCOVERY_SETTLE = 1.0  # wall s between "all matched" and the duplicate check
+
+
+class StartupError(RuntimeError):
+    """The run cannot start: controllers missing after the timeout, or duplicated."""
+
+
+class ArenaNode(Node):
+    """Publishes observations, takes commands, steps the world; see the module docstring.
+
+    `config` (the world) and `settings` (the node) are the defaults of the
+    ``world.*`` and ``arena.*`` parameters, `robots` and `seed` those of
+    ``robots`` and ``seed``; the node builds its `sim_world.World` from the
+    effective values.
+    """
+
+    def __init__(self, config: WorldConfig, settings: ArenaNodeConfig, robots: int, seed: int):
+        super().__init__("arena")
+        # Parameters first: the values given with -p or --params-file override
+        # the YAML files' (and the command line's, for robots and seed).
+        self.config = params.configure(self, config, "world.")
+        self.settings = params.configure(self, settings, "arena.")
+        self.robots = self._int_parameter("robots", robots, "Robots in the world, ids 0..N-1.", 1)
+        self.seed = self._int_parameter("seed", seed, "Root seed of the run.", 0)
+        config, settings = self.config, self.settings
+        self.world = build_world(config, self.robots)
+        robots = self.robots
+        self.geometry = ScanGeometry(config.sensor.range_min, config.sensor.range_max)
+        limits = CommandLimits(config.robot.max_linear, config.robot.max_angular)
+        self.collector = CommandCollector(
+            robots,
+            limits,
+            timeout=settings.command_timeout,
+            resend=settings.resend_period,
+            realtime=settings.mode == "realtime",
+        )
+        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
+        self.events_pub = self.create_publisher(WorldEvents, topics.EVENTS, topics.LOCKSTEP)
+        self.markers_pub = self.create_publisher(MarkerArray, topics.MARKERS, topics.LATCHED)
+        self.status_pub = self.create_publisher(String, topics.STATUS, topics.LATCHED)
+        self.obs_pubs = [
+            self.create_publisher(
+                RobotObservation, topics.robot_topic(i, topics.OBSERVATION), topics.LOCKSTEP
+            )
+            for i in range(robots)
+        ]
+        self.command_topics = [topics.robot_topic(i, topics.COMMAND) for i in range(robots)]
+        for i, name in enumerate(self.command_topics):
+            self.create_subscription(
+                RobotCommand, name, lambda msg, i=i: self._on_command(i, msg), topics.LOCKSTEP
+            )
+        self.delivered_total = 0
+        self.ticks = 0
+        # One message per robot, refilled every tick (publish copies it out).
+        self.messages = [empty_observation(i, self.geometry) for i in range(robots)]
+        self.markers = ArenaMarkers(self.config, robots)
+        self.next_markers = 0.0
+        self.next_status = 0.0
+        self.next_progress = 0.0
+        self.started = time.monotonic()
+
+    def _int_parameter(self, name: str, default: int, description: str, low: int) -> int:
+        descriptor = ParameterDescriptor(description=description, read_only=True)
+        value = self.declare_parameter(name, default, descriptor).value
+        if not isinstance(value, int) or value < low:
+            raise StartupError(f"parameter {name}: expected an integer >= {low}, got {value!r}")
+        return value
+
+    def _on_command(self, robot: int, msg: RobotCommand) -> None:
+        self.collector.offer(robot, msg, time.monotonic())
+
+    # ---- start-up --------------------------------------------------------------
+    def missing(self) -> list[int]:
+        """Robots whose controller is not matched yet (observation reader or command writer)."""
+        want = 1 + self.settings.recorders
+        return [
+            i
+            for i in range(self.robots)
+            if self.obs_pubs[i].get_subscription_count() < want
+            or self.count_publishers(self.command_topics[i]) < 1
+        ]
+
+    def duplicated(self) -> list[int]:
+        """Robots with more than one controller publishing their commands."""
+        return [i for i, t in enumerate(self.command_topics) if self.count_publishers(t) > 1]
+
+    def wait_for_controllers(self, executor: Any, stop: runtime.StopFlag) -> None:
+        """Spin until every controller (and recorder) is matched; StartupError on timeout."""
+        deadline = time.monotonic() + self.settings.startup_timeout
+        reported = -1
+        while not stop:
+            missing = self.missing()
+            recorders_ok = self.events_pub.get_subscription_count() >= self.settings.recorders
+            if not missing and recorders_ok:
+                break
+            if len(missing) != reported:
+                reported = len(missing)
+                log.info("waiting for %d of %d controllers", len(missing), self.robots)
+            if time.monotonic() > deadline:
+                what = f"robots {_ranges(missing)}" if missing else "the recorder"
+                raise StartupError(
+                    f"no controller matched for {what} after "
+                    f"{self.settings.startup_timeout:g} s (arena.startup_timeout)"
+                )
+            executor.spin_once(timeout_sec=0.05)
+        # Discovery reports writers one by one: give a second controller of the
+        # same robot a moment to show up before judging.
+        settle = time.monotonic() + DISCOVERY_SETTLE
+        while not stop and time.monotonic() < settle:
+            executor.spin_once(timeout_sec=0.05)
+        duplicates = self.duplicated()
+        if duplicates:
+            raise StartupError(
+                f"more than one controller publishes commands for robots {_ranges(duplicates)}; "
+                "each robot id must run exactly once"
+            )
+
+    # ---- ticking ---------------------------------------------------------------
+    def publish_observation(self, observation: Any) -> None:
+        """Publish /clock and every robot's observation of `observation`'s tick."""
+        clock = Clock()
+        clock.clock = stamp(float(observation.time))
+        self.clock_pub.publish(clock)
+        for i, (pub, msg) in enumerate(zip(self.obs_pubs, self.messages, strict=True)):
+            pub.publish(to_message(observation, i, i, self.geometry, msg))
+        self.collector.begin(int(observation.tick), time.monotonic())
+
+    def collect(self, executor: Any, stop: runtime.StopFlag, tick_end: float | None) -> None:
+        """Spin until the commands of the current tick are in (or, realtime, until `tick_end`)."""
+        while not stop:
+            now = time.monotonic()
+            if tick_end is not None:
+                if now >= tick_end:
+                    return
+                executor.spin_once(timeout_sec=tick_end - now)
+                continue
+            if self.collector.ready(now):
+                return
+            for robot in self.collector.to_resend(now):
+                self.obs_pubs[robot].publish(self.messages[robot])
+            executor.spin_once(timeout_sec=max(self.collector.next_deadline(now), 1e-3))
+
+    def advance(self, observation: Any) -> tuple[Any, Any]:
+        """Step the world with the tick's commands.
+
+        Returns the new observation and the tick's events; `report` publishes
+        them later, after the next observations went out, so that the
+        controllers compute while the arena writes its reports.
+        """
+        linear, angular, led = self.collector.take(time.monotonic())
+        new, events = self.world.step(Command(linear, angular, led))
+        self.delivered_total += int(np.count_nonzero(events.delivered))
+        self.ticks += 1
+        return new, (int(observation.tick), events, new, led, self.delivered_total)
+
+    def report(self, pending: tuple[Any, ...] | None) -> None:
+        """Publish a stepped tick's events, and markers and status when they are due."""
+        if pending is None:
+            return
+        tick, events, new, led, delivered = pending
+        end = float(new.time)
+        self.events_pub.publish(events_message(events, tick, end, delivered))
+        if end >= self.next_markers:
+            self.next_markers = end + self.settings.marker_period
+            self.markers_pub.publish(self.markers.update(end, new.pose, led, self.world.pucks))
+        if end >= self.next_progress:
+            self.log_progress(end)
+        if end >= self.next_status:
+            self.next_status = end + self.settings.status_period
+            for robot in self.duplicated():  # one that started during the run
+                self.collector.count(robot, DUPLICATE)
+            self.publish_status(end, final=False)
+
+    def log_progress(self, end: float) -> None:
+        """Log how far the run is (every tenth of the duration, or every simulated minute)."""
+        duration = self.settings.duration
+        self.next_progress = end + (duration / 10 if duration else 60.0)
+        rate = self.ticks / max(time.monotonic() - self.started, 1e-9) * self.config.dt
+        of = f" of {duration:g}" if duration else ""
+        log.info("t = %.0f%s s simulated (%.1fx real time), %d pucks delivered%s", end, of,
+                 rate, self.delivered_total, f", absent: {self.collector.absent()}"
+                 if self.collector.absent() else "")  # fmt: skip
+
+    def status(self, sim_time: float) -> dict[str, Any]:
+        """Counters of the run so far, as published on /world/status."""
+        return {
+            "time": sim_time,
+            "ticks": self.ticks,
+            "robots": self.robots,
+            "mode": self.settings.mode,
+            "delivered_total": self.delivered_total,
+            "absent": self.collector.absent(),
+            "faults": self.collector.totals(),
+            "faults_per_robot": self.collector.per_robot(),
+        }
+
+    def publish_status(self, sim_time: float, final: bool) -> None:
+        """Publish the counters as JSON on /world/status (`final` marks the last one)."""
+        status = self.status(sim_time) | {"final": final}
+        self.status_pub.publish(String(data=json.dumps(status, sort_keys=True)))
+
+    def run(self, executor: Any, stop: runtime.StopFlag) -> dict[str, Any]:
+        """Reset the world with the seed and tick until `stop` or the configured duration."""
+        self.wait_for_controllers(executor, stop)
+        observation, _ = self.world.reset(seed=self.seed)
+        log.info("all %d controllers matched; running (%s)", self.robots, self.settings.mode)
+        realtime = self.settings.mode == "realtime"
+        period, started = self.config.dt, time.monotonic()
+        self.started = started
+        self.next_progress = (self.settings.duration or 600.0) / 10
+        duration = self.settings.duration
+        pending = None
+        while not stop:
+            if duration and float(observation.time) >= duration - 1e-9:
+                stop.set("duration reached")
+                break
+            self.publish_observation(observation)
+            self.report(pending)  # the previous tick's, while the robots think
+            pending = None
+            tick_end = started + (self.ticks + 1) * period if realtime else None
+            self.collect(executor, stop, tick_end)
+            if stop:
+                break
+            observation, pending = self.advance(observation)
+        self.report(pending)
+        self.publish_status(float(observation.time), final=True)
+        summary = self.status(float(observation.time)) | {"stopped": stop.reason}
+        summary["wall_seconds"] = time.monotonic() - started
+        return summary
+
+
+def _ranges(ids: list[int]) -> str:
+    return ", ".join(str(i) for i in ids)
+
+
+def build_world(config: WorldConfig, robots: int) -> Any:
+    """The world core for `robots` robots (the one place the node touches its constructor)."""
+    from sim_world import World
+
+    return World(config, robots)
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``ros2 run sim_world arena``; exits 2 when the run cannot start."""
+    own, _ = runtime.start(args)
+    parser = runtime.parser("arena", "The world simulator node of a swarm run.")
+    parser.add_argument("--robots", type=int, default=4, help="robots in the world (default 4)")
+    parser.add_argument("--arena", default="arena1", help="arena name in world.yaml")
+    parser.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
+    parser.add_argument("--world-config", type=Path, help="world.yaml (default: packaged)")
+    parser.add_argument("--ros-config", type=Path, help="ros.yaml (default: packaged)")
+    parser.add_argument("--mode", choices=("lockstep", "realtime"), help="overrides arena.mode")
+    parser.add_argument("--duration", type=float, help="simulated s; overrides arena.duration")
+    parser.add_argument("--summary", type=Path, help="write the final counters here (JSON)")
+    options = parser.parse_args(own)
+    try:
+        config = load_world_config(options.world_config, options.arena)
+        settings = load_ros_config(options.ros_config).arena
+        given = {"mode": options.mode, "duration": options.duration}
+        settings = with_overrides(settings, {k: v for k, v in given.items() if v is not None})
+    except ConfigError as error:
+        parser.exit(2, f"arena: {error}\n")
+    stop = runtime.StopFlag().install()
+    executor = runtime.make_executor()
+    node = None
+    try:
+        node = ArenaNode(config, settings, options.robots, options.seed)
+        executor.add_node(node)
+        summary = node.run(executor, stop)
+    except (StartupError, ConfigError) as error:
+        log.error("%s", error)
+        runtime.finish(executor)
+        raise SystemExit(2) from None
+    log.info(
+        "stopped (%s) after %d ticks, %.1f simulated s: %d pucks delivered; faults %s",
+        summary["stopped"],
+        summary["ticks"],
+        summary["time"],
+        summary["delivered_total"],
+        summary["faults"] or "none",
+    )
+    if options.summary:
+        options.summary.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
+    node.destroy_node()
+    runtime.finish(executor)
+
+
+if __name__ == "__main__":
+    main()

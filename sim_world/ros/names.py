@@ -1,0 +1,44 @@
+"""Topic names of a swarm run (no rclpy here, so bag readers can use them without ROS).
+
+`sim_world.ros.topics` re-exports these next to the QoS profiles; the list of
+topics and their types is in its docstring and in docs/ros.md.
+"""
+
+from __future__ import annotations
+
+import re
+
+NAMESPACE_PREFIX = "robot_"
+OBSERVATION = "observation"
+COMMAND = "command"
+DECISION = "decision"
+CLOCK = "/clock"
+EVENTS = "/world/events"
+MARKERS = "/world/markers"
+STATUS = "/world/status"
+ROBOT_TOPICS = (OBSERVATION, COMMAND, DECISION)
+
+_NAMESPACE = re.compile(rf"^/?{NAMESPACE_PREFIX}(\d+)/?$")
+
+
+def namespace(robot: int) -> str:
+    """The namespace of robot `robot`, e.g. ``/robot_3``."""
+    return f"/{NAMESPACE_PREFIX}{robot}"
+
+
+def robot_topic(robot: int, name: str) -> str:
+    """The fully qualified topic `name` (one of ROBOT_TOPICS) of robot `robot`."""
+    if name not in ROBOT_TOPICS:
+        raise ValueError(f"unknown robot topic {name!r}; expected one of {ROBOT_TOPICS}")
+    return f"{namespace(robot)}/{name}"
+
+
+def robot_from_namespace(ns: str) -> int | None:
+    """The robot index encoded in a namespace like ``/robot_3``; None if it is not one."""
+    match = _NAMESPACE.match(ns)
+    return int(match.group(1)) if match else None
+
+
+def frame_id(robot: int) -> str:
+    """The body frame of robot `robot`, e.g. ``robot_3/base_link``."""
+    return f"{NAMESPACE_PREFIX}{robot}/base_link"

@@ -1,0 +1,103 @@
+"""Process plumbing shared by every node of the run: start-up, executor, clean stop.
+
+rclpy's own signal handlers are turned off: SIGINT and SIGTERM only set a
+flag, and each node's loop (`spin_once` with a short timeout, which is how
+the EventsExecutor runs fastest here) checks it, finishes what it was doing
+(a recorder closes its bag, a controller saves its learner) and returns.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+from collections.abc import Callable, Sequence
+from types import FrameType
+
+import rclpy
+from rclpy.executors import Executor
+from rclpy.signals import SignalHandlerOptions
+from rclpy.utilities import remove_ros_args
+
+
+class StopFlag:
+    """Set by SIGINT or SIGTERM (or by code); the node loops poll it."""
+
+    def __init__(self) -> None:
+        self.reason = ""
+
+    def __bool__(self) -> bool:
+        return bool(self.reason)
+
+    def set(self, reason: str) -> None:
+        """Ask every loop to stop, naming why."""
+        if not self.reason:
+            self.reason = reason
+
+    def install(self) -> StopFlag:
+        """Make SIGINT and SIGTERM set this flag.
+
+        Repeated signals change nothing: a Ctrl-C reaches every process of the
+        terminal's group and the launcher then signals its nodes once more; a
+        node that does not stop is killed by whoever started it.
+        """
+
+        def handler(signum: int, _frame: FrameType | None) -> None:
+            self.set(signal.Signals(signum).name)
+
+        signal.signal(signal.SIGINT, handler)
+        signal.signal(signal.SIGTERM, handler)
+        return self
+
+
+def start(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
+    """Initialise rclpy without its signal handlers; split argv into (own args, ROS args).
+
+    Returns the non-ROS arguments (without the program name) and the full
+    argument list handed to rclpy (it parses ``--ros-args ...``).
+    """
+    args = list(sys.argv if argv is None else argv)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    logging.basicConfig(level=logging.INFO, format="[%(name)s] %(levelname)s: %(message)s")
+    return remove_ros_args(args)[1:], args
+
+
+def make_executor() -> Executor:
+    """The executor every node uses: rclpy's EventsExecutor (fastest here, driven by spin_once)."""
+    from rclpy.experimental import EventsExecutor
+
+    return EventsExecutor()
+
+
+def spin(executor: Executor, stop: StopFlag, step: Callable[[], None] | None = None) -> None:
+    """Run callbacks until `stop` is set; call `step` (if given) after each wake-up."""
+    while not stop:
+        executor.spin_once(timeout_sec=0.1)
+        if step is not None:
+            step()
+
+
+def finish(executor: Executor | None = None) -> None:
+    """Tear down the executor and rclpy (safe to call when already shut down).
+
+    From here on SIGINT and SIGTERM are ignored: a late one (the launcher's,
+    after the terminal's) must not kill the process halfway through its
+    clean exit.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    if executor is not None:
+        executor.shutdown(timeout_sec=1.0)
+    if rclpy.ok():
+        rclpy.shutdown()
+
+
+def parser(prog: str, description: str) -> argparse.ArgumentParser:
+    """An argument parser whose help mentions the ROS arguments it also accepts."""
+    return argparse.ArgumentParser(
+        prog=prog,
+        description=description,
+        epilog="ROS arguments (--ros-args -p name:=value, --params-file FILE, -r ...) "
+        "are accepted after the options.",
+    )

@@ -1,0 +1,77 @@
+"""Settings of the ROS layer itself (``config/ros.yaml``): lockstep, rates, start-up.
+
+The world's and the robot's settings stay in their own files
+(``world.yaml``, ``robot.yaml``); these are only about running them as ROS
+nodes. Like every other setting they are ROS parameters too
+(`sim_world.ros.params`), under the prefixes ``arena.`` and ``controller.``.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from sim_world.configio import Config, ConfigError, load
+
+Seconds = Annotated[float, Field(gt=0)]
+
+
+class ArenaNodeConfig(Config):
+    """How the arena node runs the world (the ``arena`` section)."""
+
+    mode: Literal["lockstep", "realtime"] = "lockstep"
+    """lockstep: step when every present robot answered; realtime: tick every dt of wall time."""
+    command_timeout: Seconds = 5.0
+    """Wall seconds a robot may take to answer a tick before it gets a zero command."""
+    resend_period: Seconds = 0.5
+    """Wall seconds after which an unanswered observation is published again (lockstep)."""
+    startup_timeout: Seconds = 120.0
+    """Wall seconds to wait for every controller (and recorder) to be matched."""
+    duration: Annotated[float, Field(ge=0)] = 0.0
+    """Simulated seconds to run, then stop; 0 runs until stopped."""
+    marker_period: Seconds = 1.0
+    """Simulated seconds between /world/markers messages."""
+    status_period: Seconds = 1.0
+    """Simulated seconds between /world/status messages."""
+    recorders: Annotated[int, Field(ge=0)] = 0
+    """Recorders to wait for at start-up (a subscriber on /world/events each)."""
+
+
+class ControllerNodeConfig(Config):
+    """How a controller node runs its robot (the ``controller`` section)."""
+
+    policy_in: str = ""
+    """Learner state file to load at start ('' = start fresh)."""
+    policy_out: str = ""
+    """Learner state file to save at exit and every save_period ('' = never save)."""
+    save_period: Annotated[float, Field(ge=0)] = 60.0
+    """Simulated seconds between saves of policy_out; 0 saves only at exit."""
+    learning: bool = True
+    """Learning on (tables updated after each stage) or off (greedy, frozen)."""
+
+
+class RosFile(Config):
+    """The whole ``ros.yaml``."""
+
+    arena: ArenaNodeConfig = ArenaNodeConfig()
+    controller: ControllerNodeConfig = ControllerNodeConfig()
+
+
+def default_config_path() -> Path:
+    """``config/ros.yaml`` of this checkout, else of the installed share directory."""
+    candidates = [Path(__file__).resolve().parents[2] / "config" / "ros.yaml"]
+    prefixes = [sys.prefix, *os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep)]
+    candidates += [Path(p) / "share" / "swarm_rl" / "config" / "ros.yaml" for p in prefixes if p]
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise ConfigError("ros.yaml not found; looked in: " + ", ".join(map(str, candidates)))
+
+
+def load_ros_config(path: str | os.PathLike[str] | None = None) -> RosFile:
+    """Load ``ros.yaml`` from `path` (default: `default_config_path`)."""
+    return load(RosFile, default_config_path() if path is None else path)

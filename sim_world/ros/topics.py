@@ -1,0 +1,100 @@
+"""Topic names and QoS profiles of a swarm run, named in one place.
+
+Every node of the run (arena, controllers, recorder, benchmarks) takes its
+topic names and QoS from here, so that a change cannot leave two ends
+mismatched.
+
+Topics (robot ``i`` runs in namespace ``/robot_<i>``):
+
+- ``/robot_<i>/observation``  swarm_msgs/RobotObservation  arena -> robot, one per tick
+- ``/robot_<i>/command``      swarm_msgs/RobotCommand      robot -> arena, one per tick
+- ``/robot_<i>/decision``     swarm_msgs/DecisionRecord    robot, one per collision stage
+- ``/clock``                  rosgraph_msgs/Clock          arena, one per tick
+- ``/world/events``           swarm_msgs/WorldEvents       arena, one per tick (also empty)
+- ``/world/markers``          visualization_msgs/MarkerArray arena, a few per simulated second
+- ``/world/status``           std_msgs/String (JSON)       arena, counters, about once per second
+"""
+
+from __future__ import annotations
+
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+)
+
+from sim_world.ros.names import (
+    CLOCK,
+    COMMAND,
+    DECISION,
+    EVENTS,
+    MARKERS,
+    NAMESPACE_PREFIX,
+    OBSERVATION,
+    ROBOT_TOPICS,
+    STATUS,
+    frame_id,
+    namespace,
+    robot_from_namespace,
+    robot_topic,
+)
+
+__all__ = [
+    "CLOCK",
+    "CLOCK_QOS",
+    "COMMAND",
+    "DECISION",
+    "EVENTS",
+    "LATCHED",
+    "LOCKSTEP",
+    "MARKERS",
+    "NAMESPACE_PREFIX",
+    "OBSERVATION",
+    "RECORDER",
+    "RECORDS",
+    "ROBOT_TOPICS",
+    "STATUS",
+    "frame_id",
+    "namespace",
+    "robot_from_namespace",
+    "robot_topic",
+]
+
+# Lockstep traffic: reliable, so that no tick's observation or command is
+# lost, and a history deep enough that a recorder lagging a few hundred ticks
+# behind the run still receives every message (a reliable keep-last writer
+# drops the oldest sample when its history is full, acknowledged or not).
+# Each topic has one writer per robot, so the depth need not grow with N.
+LOCKSTEP = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=500,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+
+# Decision records: one per collision stage, much rarer than ticks.
+RECORDS = LOCKSTEP
+
+# /clock: reliable writer (compatible with rclpy's best-effort TimeSource
+# reader and with a reliable recorder); a sim-time subscriber needs only the
+# newest sample, the recorder gets the deep history.
+CLOCK_QOS = LOCKSTEP
+
+# Arena status and markers: the newest sample matters; transient local so a
+# late RViz/Foxglove or `status` listener gets the last one at once.
+LATCHED = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+
+# The recorder's readers: reliable, deep, volatile (a transient-local
+# writer still delivers its last sample to a volatile reader).
+RECORDER = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=2000,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)

@@ -1,0 +1,1 @@
+"""Inspect recorded swarm runs (rosbag2 bags): summary, plots, trajectories."""

@@ -1,0 +1,76 @@
+"""Inspect a recorded run: ``python -m swarm_rl.bag {summary,plots,render} RUN_DIR``.
+
+RUN_DIR is a run directory written by ``launch_scripts.swarm`` (holding
+``bag/``) or a rosbag2 bag directory itself. No ROS installation is needed.
+
+  summary RUN [--json]          topics, counts, duration, pucks, stages per robot
+  plots RUN --out DIR           pucks.png, stages.png, votes.png
+  render RUN --out FILE         contact sheet (.png) or animation (.gif)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from swarm_rl.bag.reader import BagError, read_run
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m swarm_rl.bag",
+        description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog=__doc__.split("\n\n", 2)[2],
+    )
+    commands = parser.add_subparsers(dest="command", required=True)
+    summary = commands.add_parser("summary", help="print the run's summary")
+    summary.add_argument("run", type=Path)
+    summary.add_argument("--json", action="store_true", help="print JSON instead of text")
+    plots = commands.add_parser("plots", help="write the figures")
+    plots.add_argument("run", type=Path)
+    plots.add_argument("--out", type=Path, required=True, help="directory for the PNGs")
+    render = commands.add_parser("render", help="draw the trajectories")
+    render.add_argument("run", type=Path)
+    render.add_argument("--out", type=Path, required=True, help=".png sheet or .gif animation")
+    render.add_argument("--panels", type=int, default=12, help="contact sheet panels (12)")
+    render.add_argument("--step", type=float, default=1.0, help="GIF: simulated s per frame")
+    for sub in (summary, plots, render):
+        sub.add_argument("--progress", action="store_true", help="show a progress bar")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code (2 for a bag that cannot be read)."""
+    options = _parser().parse_args(argv)
+    try:
+        run = read_run(options.run, progress=options.progress)
+    except BagError as error:
+        print(f"swarm_rl.bag: {error}", file=sys.stderr)
+        return 2
+    if options.command == "summary":
+        from swarm_rl.bag.summary import format_summary, summary
+
+        figures = summary(run)
+        print(
+            json.dumps(figures, indent=1, default=str) if options.json else format_summary(figures)
+        )
+    elif options.command == "plots":
+        from swarm_rl.bag.plots import all_plots
+
+        for path in all_plots(run, options.out):
+            print(path)
+    else:
+        from swarm_rl.bag import render
+
+        if options.out.suffix.lower() == ".gif":
+            print(render.animation(run, options.out, step=options.step))
+        else:
+            print(render.contact_sheet(run, options.out, panels=options.panels))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,265 @@
+"""The controller node: one robot's brain behind ROS 2 topics.
+
+``ros2 run swarm_rl controller --ros-args -r __ns:=/robot_3 -p seed:=7``
+
+The robot is chosen by the namespace (``/robot_<i>``) or the ``robot_id``
+parameter. Every robot setting is a read-only parameter ``robot.<key>``
+(method: ``robot.method.name``, reward: ``robot.reward.kind``, ...) and the
+node's own settings ``controller.<key>`` (learning, policy_in, policy_out,
+save_period), generated from the configuration classes. ``use_sim_time``
+is on: the node's clock follows ``/clock``.
+
+Per observation of tick k it runs the robot core once (`RobotBatch.act`, a
+batch of one) and publishes the command for tick k, then a DecisionRecord for
+a collision stage that began. An observation of a tick already answered (the
+arena re-sends when an answer is late) gets the same command again without
+running the robot, so a run stays deterministic.
+
+``--robots 0-15`` hosts several robots in one process, one node each, all on
+one executor; their brains are one batch (`swarm_rl.ros.hosted`) unless
+``--no-batch``.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from pathlib import Path
+from typing import Any
+
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from swarm_msgs.msg import DecisionRecord, RobotCommand, RobotObservation
+
+from sim_world.config import load_world_config
+from sim_world.configio import ConfigError, with_overrides
+from sim_world.ros import params, runtime, topics
+from sim_world.ros.settings import ControllerNodeConfig, load_ros_config
+from swarm_rl.config import RobotConfig, load_robot_config
+from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
+from swarm_rl.ros.hosted import SharedBrain
+
+log = logging.getLogger("controller")
+
+
+class ControllerNode(Node):
+    """One robot: observation in, command (and decision records) out.
+
+    `robot` is the robot's id (None: from the namespace), `seed` the run's
+    root seed, `config`/`settings` the defaults of the robot's and the node's
+    parameters, `arena`/`world_file` which arena geometry the robot knows.
+    """
+
+    def __init__(
+        self,
+        robot: int | None,
+        seed: int,
+        config: RobotConfig,
+        settings: ControllerNodeConfig,
+        arena: str,
+        world_file: str,
+        namespace: str | None = None,
+        own_brain: bool = True,
+    ) -> None:
+        super().__init__(
+            "controller",
+            namespace=namespace,
+            parameter_overrides=[Parameter("use_sim_time", value=True)],
+        )
+        self.robot = self._robot_id(robot)
+        self.seed = self._declare("seed", seed, "Root seed of the run.")
+        arena = self._declare("arena", arena, "Arena name in world.yaml (its geometry).")
+        world_file = self._declare("world_config", world_file, "world.yaml ('' = packaged).")
+        self.config = params.configure(self, config, "robot.")
+        self.settings = params.configure(self, settings, "controller.")
+        world = load_world_config(world_file or None, arena)
+        self.dt = world.dt
+        self.geometry = ArenaGeometry.from_arena(world.arena)
+        self.shared: SharedBrain | None = None
+        """Set when this robot thinks in a batch with others (`swarm_rl.ros.hosted`)."""
+        if not own_brain:
+            self.brain = None
+        else:
+            self.brain = RobotBatch(
+                self.config, self.geometry, [self.seed], [self.robot],
+                learning=self.settings.learning,
+            )  # fmt: skip
+        if self.brain is not None and self.settings.policy_in:
+            self.brain.load(self.settings.policy_in)
+            log.info("robot %d: learner state loaded from %s", self.robot, self.settings.policy_in)
+        ns = topics.namespace(self.robot)
+        self.cmd_pub = self.create_publisher(RobotCommand, f"{ns}/command", topics.LOCKSTEP)
+        self.decision_pub = self.create_publisher(DecisionRecord, f"{ns}/decision", topics.RECORDS)
+        self.create_subscription(
+            RobotObservation, f"{ns}/observation", self.on_observation, topics.LOCKSTEP
+        )
+        self.last: RobotCommand | None = None
+        self.reply = RobotCommand()  # refilled every tick; publish copies it out
+        self.stale = 0
+        self.next_save = self.settings.save_period
+
+    def _declare(self, name: str, default: Any, description: str) -> Any:
+        descriptor = ParameterDescriptor(description=description, read_only=True)
+        return self.declare_parameter(name, default, descriptor).value
+
+    def _robot_id(self, given: int | None) -> int:
+        from_ns = topics.robot_from_namespace(self.get_namespace())
+        default = given if given is not None else (from_ns if from_ns is not None else -1)
+        robot = self._declare("robot_id", default, "This robot's id (default: from /robot_<i>).")
+        if robot < 0:
+            raise ConfigError(
+                "controller: no robot id: run it in a namespace /robot_<i> "
+                "(--ros-args -r __ns:=/robot_3) or set -p robot_id:=3"
+            )
+        if from_ns is not None and from_ns != robot:
+            raise ConfigError(f"controller: robot_id {robot} contradicts namespace {from_ns}")
+        return robot
+
+    def on_observation(self, msg: RobotObservation) -> None:
+        """Answer one observation (see the module docstring)."""
+        if self.last is not None and msg.tick <= self.last.tick:
+            if msg.tick == self.last.tick:
+                self.cmd_pub.publish(self.last)  # a re-sent observation: same answer
+            else:
+                self.stale += 1
+            return
+        if msg.robot_id != self.robot:
+            log.warning("robot %d: observation for robot %d ignored", self.robot, msg.robot_id)
+            return
+        time = msg.tick * self.dt
+        if self.settings.save_period and time >= self.next_save:
+            self.next_save = time + self.settings.save_period
+            self.save()  # the state before this tick: what a restart resumes from
+        if self.shared is not None:
+            self.shared.offer(self.robot, msg)
+            return
+        command = self.brain.act(observation_from_message(msg, self.dt))
+        self.publish_answer(command_message(command, 0, self.robot, msg, self.reply))
+        if self.brain.decisions is not None:
+            for record in self.brain.decisions.records():
+                self.publish_decision(decision_message(record))
+
+    def publish_answer(self, msg: RobotCommand) -> None:
+        """Send this tick's command (and keep it for a re-sent observation)."""
+        self.last = msg
+        self.cmd_pub.publish(msg)
+
+    def publish_decision(self, msg: DecisionRecord) -> None:
+        """Send a decision record."""
+        self.decision_pub.publish(msg)
+
+    def save(self) -> None:
+        """Write the learner (and runtime) state to policy_out, atomically; no-op without one."""
+        if self.shared is not None:
+            if self.shared.nodes[0] is self:  # the batch saves once, through its first robot
+                self.shared.save()
+            return
+        if not self.settings.policy_out:
+            return
+        target = Path(self.settings.policy_out)
+        temporary = target.with_name(target.name + ".partial.npz")
+        self.brain.save(str(temporary))
+        os.replace(temporary, target)
+
+
+def parse_ids(text: str) -> list[int]:
+    """Robot ids from ``"3"``, ``"0-15"`` or ``"0,2,5-7"``."""
+    ids: list[int] = []
+    for part in text.split(","):
+        low, _, high = part.partition("-")
+        try:
+            ids.extend(range(int(low), int(high or low) + 1))
+        except ValueError:
+            raise ValueError(f"robot ids: {text!r} is not like 3, 0-15 or 0,2,5-7") from None
+    if len(set(ids)) != len(ids) or min(ids) < 0:
+        raise ValueError(f"robot ids: {text!r} repeats an id or has a negative one")
+    return ids
+
+
+def _options(own: list[str]) -> Any:
+    parser = runtime.parser("controller", "One robot's (or several robots') controller node.")
+    parser.add_argument("--robot-id", type=int, help="this robot's id (default: namespace)")
+    parser.add_argument("--robots", help="host several robots in one process: 0-15, 0,2,5-7")
+    parser.add_argument("--seed", type=int, default=0, help="root seed of the run (default 0)")
+    parser.add_argument("--arena", default="arena1", help="arena name in world.yaml")
+    parser.add_argument("--world-config", default="", help="world.yaml (default: packaged)")
+    parser.add_argument("--robot-config", type=Path, help="robot.yaml (default: packaged)")
+    parser.add_argument("--ros-config", type=Path, help="ros.yaml (default: packaged)")
+    parser.add_argument("--method", help="overrides robot.method.name")
+    parser.add_argument("--reward", help="overrides robot.reward.kind")
+    parser.add_argument("--learning", choices=("on", "off"), help="overrides controller.learning")
+    parser.add_argument("--policy-in", help="learner state to load; {robot} is replaced by the id")
+    parser.add_argument("--policy-out", help="learner state to save; {robot} as for --policy-in")
+    parser.add_argument(
+        "--no-batch", action="store_true",
+        help="hosted robots think one by one (default: one batched brain, {robot} = first-last)",
+    )  # fmt: skip
+    return parser, parser.parse_args(own)
+
+
+def _settings_for(settings: ControllerNodeConfig, options: Any, robot: int):
+    given = {
+        "learning": None if options.learning is None else options.learning == "on",
+        "policy_in": options.policy_in and options.policy_in.format(robot=robot),
+        "policy_out": options.policy_out and options.policy_out.format(robot=robot),
+    }
+    return with_overrides(settings, {k: v for k, v in given.items() if v is not None})
+
+
+def build(options: Any) -> list[ControllerNode]:
+    """The nodes the options ask for; hosted robots share one brain unless --no-batch."""
+    config = load_robot_config(options.robot_config)
+    given = {"method.name": options.method, "reward.kind": options.reward}
+    config = with_overrides(config, {k: v for k, v in given.items() if v is not None})
+    settings = load_ros_config(options.ros_config).controller
+    hosted = parse_ids(options.robots) if options.robots else [options.robot_id]
+    batch = len(hosted) > 1 and not options.no_batch
+    nodes = []
+    for robot in hosted:
+        ns = None if robot is None else topics.namespace(robot)
+        node_settings = _settings_for(settings, options, -1 if robot is None else robot)
+        nodes.append(ControllerNode(
+            robot, options.seed, config, node_settings, options.arena, options.world_config,
+            ns, own_brain=not batch,
+        ))  # fmt: skip
+    if batch:
+        first = nodes[0]
+        span = f"{hosted[0]}-{hosted[-1]}"
+        shared = SharedBrain(
+            first.config, first.geometry, first.seed, hosted, learning=first.settings.learning,
+            dt=first.dt, policy_in=(options.policy_in or "").format(robot=span),
+            policy_out=(options.policy_out or "").format(robot=span),
+        )  # fmt: skip
+        for row, node in enumerate(nodes):
+            node.shared, shared.nodes[row] = shared, node
+    return nodes
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``ros2 run swarm_rl controller``; exits 2 on a configuration error."""
+    own, _ = runtime.start(args)
+    _, options = _options(own)
+    stop = runtime.StopFlag().install()
+    executor = runtime.make_executor()
+    try:
+        nodes = build(options)
+    except (ConfigError, ValueError, OSError) as error:
+        log.error("%s", error)
+        runtime.finish(executor)
+        raise SystemExit(2) from None
+    for node in nodes:
+        executor.add_node(node)
+    log.info("robots %s ready (%s)", [n.robot for n in nodes], nodes[0].config.method.name)
+    try:
+        runtime.spin(executor, stop)
+    finally:
+        for node in nodes:
+            node.save()
+            node.destroy_node()
+        runtime.finish(executor)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,94 @@
+"""Several robots in one process, their brains batched: one `RobotBatch.act` per tick for all.
+
+Each hosted robot keeps its own node, namespace, subscription and
+publishers (to the arena and the recorder nothing differs from one process
+per robot); only the thinking is shared. The rows of a `RobotBatch` are
+independent (each row draws from its own robot's stream), so the batch
+gives every robot exactly the command it would compute alone, at a fraction
+of the cost: the robot core's per-call overhead is paid once per tick, not
+once per robot.
+
+The batch acts when every hosted robot has its observation of tick k. If the
+arena moves on to tick k+1 before that (a lost observation timed out), the
+incomplete tick k is dropped and the batch starts on k+1.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from swarm_msgs.msg import RobotObservation
+
+from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
+
+log = logging.getLogger("controller")
+
+
+def stack(observations: list[Any]) -> Any:
+    """Batch-of-one `Observation`s of one tick as one batch (rows in list order)."""
+    first = observations[0]
+    arrays = {
+        f.name: np.concatenate([getattr(o, f.name) for o in observations])
+        for f in dataclasses.fields(first)
+        if f.name not in ("tick", "time")
+    }
+    return dataclasses.replace(first, **arrays)
+
+
+class SharedBrain:
+    """One `RobotBatch` for the robots `ids` (rows in that order), fed by their nodes.
+
+    `nodes[row]` must provide ``publish_answer(msg)`` and
+    ``publish_decision(msg)``; `policy_in`/`policy_out` are the batch's learner
+    state files ('' for none).
+    """
+
+    def __init__(
+        self, config: Any, geometry: ArenaGeometry, seed: int, ids: list[int], *,
+        learning: bool, dt: float, policy_in: str = "", policy_out: str = "",
+    ) -> None:  # fmt: skip
+        self.brain = RobotBatch(config, geometry, [seed] * len(ids), ids, learning=learning)
+        self.ids, self.dt, self.policy_out = ids, dt, policy_out
+        self.row_of = {robot: row for row, robot in enumerate(ids)}
+        self.nodes: list[Any] = [None] * len(ids)
+        self.pending: dict[int, RobotObservation] = {}
+        self.tick = -1
+        if policy_in:
+            self.brain.load(policy_in)
+            log.info("robots %s: learner state loaded from %s", ids, policy_in)
+
+    def offer(self, robot: int, msg: RobotObservation) -> None:
+        """Take robot `robot`'s new observation; act for all when the tick is complete."""
+        if msg.tick > self.tick:
+            if self.pending:
+                log.warning("tick %d dropped: no observation for robots %s", self.tick,
+                            sorted(set(self.ids) - set(self.pending)))  # fmt: skip
+            self.pending, self.tick = {}, msg.tick
+        elif msg.tick < self.tick:
+            return
+        self.pending[robot] = msg
+        if len(self.pending) < len(self.ids):
+            return
+        msgs = [self.pending[robot] for robot in self.ids]
+        self.pending = {}
+        command = self.brain.act(stack([observation_from_message(m, self.dt) for m in msgs]))
+        for row, (node, msg) in enumerate(zip(self.nodes, msgs, strict=True)):
+            node.publish_answer(command_message(command, row, self.ids[row], msg, node.reply))
+        if self.brain.decisions is not None:
+            for record in self.brain.decisions.records():
+                self.nodes[record.row].publish_decision(decision_message(record))
+
+    def save(self) -> None:
+        """Write the batch's learner (and runtime) state to policy_out, atomically."""
+        if not self.policy_out:
+            return
+        target = Path(self.policy_out)
+        temporary = target.with_name(target.name + ".partial.npz")
+        self.brain.save(str(temporary))
+        os.replace(temporary, target)

@@ -1,0 +1,125 @@
+"""Process handling for launchers and tests: find executables, start, watch and stop nodes."""
+
+from __future__ import annotations
+
+import os
+import shlex
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+from typing import IO
+
+SOURCES = Path(__file__).resolve().parents[2]
+"""Where this copy of the packages lives (a checkout, or site-packages): children import it."""
+
+
+def network_isolated() -> bool:
+    """True when loopback is the only network interface (a private namespace)."""
+    # if_nameindex asks the kernel about the caller's own network namespace;
+    # /sys/class/net would show the namespace that mounted sysfs instead.
+    return [name for _, name in socket.if_nameindex()] == ["lo"]
+
+
+def rerun_isolated(argv: list[str]) -> int:
+    """Run ``python -m launch_scripts.swarm ARGV[1:]`` again in a new loopback-only namespace."""
+    if os.environ.get("SWARM_ISOLATING"):  # never recurse if the check keeps failing
+        raise SystemExit("[swarm] still not isolated inside the new namespace; giving up")
+    inner = shlex.join([sys.executable, "-m", "launch_scripts.swarm", *argv[1:]])
+    unshare = (
+        ["unshare", "--net"]
+        if os.geteuid() == 0
+        else ["unshare", "--user", "--map-root-user", "--net"]
+    )
+    print(f"[swarm] starting DDS in a private network namespace ({' '.join(unshare)})", flush=True)
+    env = child_environment() | {"SWARM_ISOLATING": "1"}
+    command = [*unshare, "bash", "-c", f"ip link set lo up && exec {inner}"]
+    child = subprocess.Popen(command, env=env)
+    while True:
+        try:
+            return child.wait()
+        except KeyboardInterrupt:
+            # Ctrl-C reached the whole process group: the inner launcher is
+            # stopping its nodes; wait for it to finish cleanly.
+            continue
+
+
+def child_environment() -> dict[str, str]:
+    """The environment of every node: these sources first on the path, the venv as ament prefix."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(SOURCES), env.get("PYTHONPATH")]))
+    env.setdefault("AMENT_PREFIX_PATH", sys.prefix)
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def executable(package: str, name: str) -> str:
+    """``<prefix>/lib/<package>/<name>``, resolved as ``ros2 run`` does (ament index)."""
+    os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
+    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+
+    try:
+        path = Path(get_package_prefix(package)) / "lib" / package / name
+    except PackageNotFoundError:
+        raise SystemExit(
+            f"[swarm] package {package} is not installed in {sys.prefix}; run tools/setup.sh"
+        ) from None
+    if not os.access(path, os.X_OK):
+        raise SystemExit(f"[swarm] {path} is missing or not executable; run tools/setup.sh")
+    return str(path)
+
+
+def _pump(stream: IO[bytes], log: IO[bytes], echo: bool) -> None:
+    for line in iter(stream.readline, b""):
+        log.write(line)
+        log.flush()
+        if echo:
+            sys.stdout.buffer.write(line)
+            sys.stdout.flush()
+
+
+class Group:
+    """The processes of one run, each logging to ``logs/<name>.log``."""
+
+    def __init__(self, logs: Path, env: dict[str, str]) -> None:
+        self.logs, self.env = logs, env
+        self.procs: dict[str, subprocess.Popen] = {}
+        self._threads: list[threading.Thread] = []
+
+    def start(self, name: str, argv: list[str], echo: bool = False) -> None:
+        """Start process `name`; its output goes to its log (and to stdout with `echo`)."""
+        log = (self.logs / f"{name}.log").open("wb")
+        log.write(f"$ {shlex.join(argv)}\n".encode())
+        proc = subprocess.Popen(
+            argv, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT
+        )
+        thread = threading.Thread(target=_pump, args=(proc.stdout, log, echo), daemon=True)
+        thread.start()
+        self.procs[name], self._threads = proc, [*self._threads, thread]
+
+    def wait(self, name: str, timeout: float | None = None) -> int:
+        """Wait for process `name` to exit (at most `timeout` s); its exit code."""
+        return self.procs[name].wait(timeout=timeout)
+
+    def stop_all(self, grace: float) -> None:
+        """SIGINT every running process; SIGKILL those still running after `grace` s."""
+        for proc in self.procs.values():
+            if proc.poll() is None:
+                proc.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + grace
+        for name, proc in self.procs.items():
+            try:
+                proc.wait(timeout=max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                print(f"[swarm] {name} ignored SIGINT for {grace:g} s: killing it", flush=True)
+                proc.kill()
+                proc.wait()
+        for thread in self._threads:
+            thread.join(timeout=1.0)
+
+    def exit_codes(self) -> dict[str, int | None]:
+        """Exit code of every process (None while running)."""
+        return {name: proc.poll() for name, proc in self.procs.items()}

@@ -1,0 +1,157 @@
+"""The recorder's bag: complete after a mid-run SIGINT, read by libraries that did not write it.
+
+The recorder is stopped while the world is still running, so the bag is
+closed by its SIGINT handling, not by the end of the run.
+"""
+
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from swarm_rl.ros.processes import Group, child_environment, executable
+
+pytestmark = pytest.mark.ros
+ROBOTS = 3
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    logs = tmp_path_factory.mktemp("bag")
+    group = Group(logs, child_environment())
+    py = sys.executable
+    try:
+        out = logs / "bag"
+        group.start("recorder", [py, executable("swarm_rl", "recorder"), "--out", str(out),
+                                 "--robots", str(ROBOTS)])  # fmt: skip
+        group.start("c", [py, executable("swarm_rl", "controller"), "--robots", f"0-{ROBOTS - 1}"])
+        group.start("arena", [py, executable("sim_world", "arena"), "--robots", str(ROBOTS),
+                              "--ros-args", "-p", "arena.recorders:=1"])  # fmt: skip
+        arena_log = logs / "arena.log"
+        deadline = time.monotonic() + 90
+        # Waits on the arena's log: the only sign from another process that ticks run.
+        while "running" not in arena_log.read_text():
+            assert time.monotonic() < deadline, arena_log.read_text()
+            assert group.procs["arena"].poll() is None, arena_log.read_text()
+            time.sleep(0.1)
+        time.sleep(2.0)  # let it record a few hundred ticks
+        group.procs["recorder"].send_signal(signal.SIGINT)
+        assert group.wait("recorder", timeout=30) == 0, (logs / "recorder.log").read_text()
+        assert group.procs["arena"].poll() is None, "the world must outlive the recorder"
+    finally:
+        group.stop_all(10.0)
+    (logs / "exit_codes.json").write_text(json.dumps(group.exit_codes()))
+    return out
+
+
+def test_sigint_stops_every_node_cleanly(bag: Path) -> None:
+    codes = json.loads((bag.parent / "exit_codes.json").read_text())
+    assert codes == {"recorder": 0, "c": 0, "arena": 0}
+    assert "stopped (SIGINT)" in (bag.parent / "arena.log").read_text()
+
+
+def _metadata(bag: Path) -> dict:
+    return yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+
+
+def test_bag_is_mcap_with_metadata_and_every_topic(bag: Path) -> None:
+    info = _metadata(bag)
+    assert info["storage_identifier"] == "mcap" and info["version"] == 9
+    topics = {t["topic_metadata"]["name"]: t for t in info["topics_with_message_count"]}
+    expected = {"/clock", "/world/events", "/world/markers", "/world/status"}
+    expected |= {f"/robot_{i}/{n}" for i in range(ROBOTS) for n in ("observation", "command")}
+    assert expected <= topics.keys()
+    assert topics["/clock"]["message_count"] > 50
+    assert topics["/robot_0/observation"]["topic_metadata"]["serialization_format"] == "cdr"
+
+
+def test_type_hashes_equal_the_ones_ros_generated(bag: Path) -> None:
+    shared = Path(sys.prefix) / "share" / "swarm_msgs" / "msg"
+    for entry in _metadata(bag)["topics_with_message_count"]:
+        meta = entry["topic_metadata"]
+        if not meta["type"].startswith("swarm_msgs/"):
+            continue
+        generated = json.loads((shared / f"{meta['type'].split('/')[-1]}.json").read_text())
+        assert meta["type_description_hash"] == generated["type_hashes"][0]["hash_string"]
+
+
+def test_every_message_deserialises_with_rosbags(bag: Path) -> None:
+    from rosbags.highlevel import AnyReader
+
+    counted: dict[str, int] = {}
+    with AnyReader([bag]) as reader:
+        for connection, _, raw in reader.messages():
+            msg = reader.deserialize(raw, connection.msgtype)
+            assert msg.__msgtype__ == connection.msgtype
+            counted[connection.topic] = counted.get(connection.topic, 0) + 1
+    listed = {t["topic_metadata"]["name"]: t["message_count"]
+              for t in _metadata(bag)["topics_with_message_count"]}  # fmt: skip
+    assert counted == listed
+
+
+def test_every_message_deserialises_with_mcap_ros2(bag: Path) -> None:
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    counted: dict[str, int] = {}
+    ticks: dict[str, list[int]] = {}
+    (mcap_file,) = bag.glob("*.mcap")
+    with mcap_file.open("rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        assert reader.get_summary() is not None, "no summary section: the bag was not closed"
+        for schema, channel, _, decoded in reader.iter_decoded_messages():
+            assert schema.encoding == "ros2msg" and channel.message_encoding == "cdr"
+            counted[channel.topic] = counted.get(channel.topic, 0) + 1
+            if channel.topic.endswith("/observation") or channel.topic == "/world/events":
+                ticks.setdefault(channel.topic, []).append(decoded.tick)
+    listed = {t["topic_metadata"]["name"]: t["message_count"]
+              for t in _metadata(bag)["topics_with_message_count"]}  # fmt: skip
+    assert counted == listed
+    # Recorded from tick 0 on, none lost, in order:
+    for topic, seen in ticks.items():
+        assert seen == list(range(len(seen))), topic
+
+
+def test_bag_cli_summary_plots_and_render(bag: Path, tmp_path: Path) -> None:
+    import subprocess
+
+    def cli(*args: str) -> str:
+        argv = [sys.executable, "-m", "swarm_rl.bag", *args]
+        done = subprocess.run(
+            argv, env=child_environment(), capture_output=True, text=True, timeout=120
+        )
+        assert done.returncode == 0, done.stderr
+        return done.stdout
+
+    figures = json.loads(cli("summary", str(bag), "--json"))
+    info = _metadata(bag)
+    assert sum(t["count"] for t in figures["topics"].values()) == info["message_count"]
+    assert figures["robots"] == ROBOTS
+    # Stopped mid-run, the bag may end inside a tick: only its last tick may miss robots.
+    from swarm_rl.bag.reader import read_run
+
+    run = read_run(bag)
+    assert figures["missing_observations"] == int(np.isnan(run.pose[-1, :, 0]).sum()) < ROBOTS
+    assert not np.isnan(run.pose[:-1]).any()
+    assert figures["ticks"] == figures["topics"]["/robot_0/observation"]["count"]
+    assert "delivered" in cli("summary", str(bag))
+    written = cli("plots", str(bag), "--out", str(tmp_path / "plots")).split()
+    assert sorted(Path(p).name for p in written) == ["pucks.png", "stages.png", "votes.png"]
+    cli("render", str(bag), "--out", str(tmp_path / "sheet.png"), "--panels", "4")
+    for path in [*written, tmp_path / "sheet.png"]:
+        assert Path(path).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_bag_cli_rejects_a_directory_without_a_bag(tmp_path: Path) -> None:
+    import subprocess
+
+    done = subprocess.run([sys.executable, "-m", "swarm_rl.bag", "summary", str(tmp_path)],
+                          env=child_environment(), capture_output=True, text=True)  # fmt: skip
+    assert done.returncode == 2 and "no rosbag2 bag here" in done.stderr

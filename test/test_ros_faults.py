@@ -1,0 +1,203 @@
+"""Faults: a controller killed and restarted, malformed commands, missing and duplicate robots."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from swarm_rl.bag.reader import read_run
+from swarm_rl.ros.processes import Group, child_environment, executable
+
+pytestmark = pytest.mark.ros
+ARENA = ("sim_world", "arena")
+CONTROLLER = ("swarm_rl", "controller")
+RECORDER = ("swarm_rl", "recorder")
+
+
+def _argv(exe: tuple[str, str], *args: str) -> list[str]:
+    return [sys.executable, executable(*exe), *args]
+
+
+def _wait_for(predicate, timeout: float, what: str, group: Group | None = None) -> None:
+    # Polls files written by other processes; the test has no other way to see them.
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        dead = {n: c for n, c in (group.exit_codes() if group else {}).items() if c is not None}
+        assert not dead, f"processes ended while waiting for {what}: {dead}"
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+        time.sleep(0.05)
+
+
+@pytest.fixture
+def group(tmp_path: Path):
+    group = Group(tmp_path, child_environment())
+    yield group
+    group.stop_all(10.0)
+
+
+def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
+    group: Group, tmp_path: Path
+) -> None:
+    policy = tmp_path / "robot_1.npz"
+    group.start("recorder", _argv(RECORDER, "--out", str(tmp_path / "bag"), "--robots", "3"))
+    for robot in (0, 2):
+        group.start(f"c{robot}", _argv(CONTROLLER, "--robot-id", str(robot), "--seed", "4"))
+    saving = ["--ros-args", "-p", "controller.save_period:=2.0"]
+    first = _argv(CONTROLLER, "--robot-id", "1", "--seed", "4", "--policy-out", str(policy))
+    group.start("c1", first + saving)
+    group.start("arena", _argv(
+        ARENA, "--robots", "3", "--seed", "4", "--duration", "400", "--summary",
+        str(tmp_path / "arena.json"), "--ros-args", "-p", "arena.recorders:=1",
+        "-p", "arena.command_timeout:=1.0",
+    ))  # fmt: skip
+    _wait_for(policy.exists, 60, "robot 1's first save", group)
+    group.procs["c1"].send_signal(signal.SIGKILL)
+    group.procs["c1"].wait()
+    saved = policy.stat().st_mtime_ns
+    again = _argv(CONTROLLER, "--robot-id", "1", "--seed", "4", "--policy-in", str(policy))
+    group.start("c1_again", [*again, "--policy-out", str(policy), *saving])
+    assert group.wait("arena", timeout=120) == 0, (tmp_path / "arena.log").read_text()
+    group.stop_all(10.0)
+    summary = json.loads((tmp_path / "arena.json").read_text())
+    assert summary["ticks"] == 4000 and summary["stopped"] == "duration reached"
+    faults = summary["faults_per_robot"]
+    assert faults["1"]["timeout"] == 1 and faults["1"]["absent_tick"] > 0
+    assert "0" not in faults and "2" not in faults, faults
+    assert summary["absent"] == [], "robot 1 did not rejoin"
+    assert policy.stat().st_mtime_ns > saved, "the restarted controller did not save"
+    run = read_run(tmp_path / "bag", robots=3)
+    assert not np.isnan(run.pose).any()
+    for robot in (0, 2):
+        np.testing.assert_array_equal(run.command_ticks[robot], np.arange(4000))
+    ticks = np.unique(run.command_ticks[1])
+    gaps = np.flatnonzero(np.diff(ticks) > 1)
+    assert len(gaps) == 1, "the bag should show exactly one gap in robot 1's commands"
+    assert ticks[0] == 0 and ticks[-1] == 3999
+    stages = run.decisions[1].stage
+    assert (np.diff(stages) >= 0).all(), "stage numbers restarted: saved state not resumed"
+
+
+class _Rogue:
+    """Answers robot 1's observations with every kind of bad command, then a good one."""
+
+    def __init__(self) -> None:
+        from rclpy.node import Node
+        from swarm_msgs.msg import RobotCommand, RobotObservation
+
+        from sim_world.ros import topics
+
+        self.node = Node("rogue", namespace="/robot_1")
+        self.make = RobotCommand
+        self.pub = self.node.create_publisher(RobotCommand, "command", topics.LOCKSTEP)
+        self.node.create_subscription(
+            RobotObservation, "observation", self.answer, topics.LOCKSTEP
+        )
+
+    def _send(self, tick: int, linear=0.05, angular=0.0, robot=1, led=1) -> None:
+        msg = self.make(tick=tick, robot_id=robot, led_state=led)
+        msg.twist.linear.x, msg.twist.angular.z = linear, angular
+        self.pub.publish(msg)
+
+    def answer(self, obs) -> None:
+        tick = obs.tick
+        self._send(tick, linear=math.nan)
+        self._send(tick, angular=math.inf)
+        self._send(tick + 1000)  # a tick that does not exist yet
+        self._send(tick, robot=0)
+        self._send(tick, led=200)
+        self._send(tick, linear=7.0)  # over-speed: clamped, and used
+
+
+def test_malformed_commands_are_counted_not_fatal(group: Group, tmp_path: Path) -> None:
+    import rclpy
+
+    from sim_world.ros import runtime
+
+    rclpy.init()
+    try:
+        rogue = _Rogue()
+        executor = runtime.make_executor()
+        executor.add_node(rogue.node)
+        group.start("c0", _argv(CONTROLLER, "--robot-id", "0"))
+        group.start("arena", _argv(
+            ARENA, "--robots", "2", "--duration", "5", "--summary", str(tmp_path / "a.json"),
+        ))  # fmt: skip
+        while group.procs["arena"].poll() is None:
+            executor.spin_once(timeout_sec=0.05)
+        executor.shutdown()
+        rogue.node.destroy_node()
+    finally:
+        rclpy.shutdown()
+    assert group.procs["arena"].returncode == 0, (tmp_path / "arena.log").read_text()
+    summary = json.loads((tmp_path / "a.json").read_text())
+    assert summary["ticks"] == 50
+    rogue_faults = summary["faults_per_robot"]["1"]
+    for reason in ("not_finite", "wrong_robot", "bad_led", "clamped_linear"):
+        assert rogue_faults[reason] >= 50, (reason, rogue_faults)
+    assert rogue_faults["not_finite"] >= 100
+    assert "timeout" not in rogue_faults  # its clamped command counted as an answer
+    assert "0" not in summary["faults_per_robot"]
+
+
+def test_missing_controller_is_named_at_start_up(group: Group, tmp_path: Path) -> None:
+    group.start("c", _argv(CONTROLLER, "--robots", "0-1"))
+    group.start("arena", _argv(
+        ARENA, "--robots", "3", "--ros-args", "-p", "arena.startup_timeout:=4.0",
+    ))  # fmt: skip
+    assert group.wait("arena", timeout=120) == 2
+    log = (tmp_path / "arena.log").read_text()
+    assert "no controller matched for robots 2 after 4 s" in log, log
+
+
+def test_duplicate_robot_id_is_refused(group: Group, tmp_path: Path) -> None:
+    import rclpy
+    from rclpy.node import Node
+
+    group.start("first", _argv(CONTROLLER, "--robot-id", "0"))
+    group.start("second", _argv(CONTROLLER, "--robot-id", "0"))
+    rclpy.init()
+    try:  # start the arena only once both are visible, so the check is not a race
+        probe = Node("probe")
+        deadline = time.monotonic() + 60
+        while probe.count_publishers("/robot_0/command") < 2:
+            assert time.monotonic() < deadline, "the two controllers never appeared"
+            rclpy.spin_once(probe, timeout_sec=0.1)
+        probe.destroy_node()
+    finally:
+        rclpy.shutdown()
+    group.start("arena", _argv(ARENA, "--robots", "1"))
+    assert group.wait("arena", timeout=120) == 2
+    log = (tmp_path / "arena.log").read_text()
+    assert "more than one controller publishes commands for robots 0" in log, log
+
+
+def test_sigterm_stops_a_controller_cleanly(group: Group, tmp_path: Path) -> None:
+    policy = tmp_path / "p.npz"
+    group.start("c", _argv(CONTROLLER, "--robot-id", "0", "--policy-out", str(policy)))
+    _wait_for(lambda: "ready" in (tmp_path / "c.log").read_text(), 60, "the controller")
+    group.procs["c"].send_signal(signal.SIGTERM)
+    assert group.wait("c") == 0
+    assert policy.is_file(), "no learner state saved at exit"
+    assert os.path.getsize(policy) > 0
+
+
+def test_realtime_mode_ticks_on_the_wall_clock(group: Group, tmp_path: Path) -> None:
+    group.start("c", _argv(CONTROLLER, "--robots", "0-1"))
+    group.start("arena", _argv(
+        ARENA, "--robots", "2", "--mode", "realtime", "--duration", "2",
+        "--summary", str(tmp_path / "a.json"),
+    ))  # fmt: skip
+    assert group.wait("arena", timeout=120) == 0, (tmp_path / "arena.log").read_text()
+    summary = json.loads((tmp_path / "a.json").read_text())
+    assert summary["mode"] == "realtime" and summary["ticks"] == 20
+    # 20 ticks of 0.1 s each cannot take less than about 2 s of wall time
+    assert summary["wall_seconds"] >= 1.9

@@ -1,0 +1,128 @@
+"""The nodes: executables that start as `ros2 run` starts them, parameters from the config tree."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from sim_world import configio, load_world_config
+from sim_world.ros.settings import load_ros_config
+from swarm_rl.config import load_robot_config
+from swarm_rl.ros.processes import Group, child_environment, executable
+
+pytestmark = pytest.mark.ros
+
+
+def _run(argv: list[str], timeout: float = 60) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, *argv], env=child_environment(), capture_output=True, text=True,
+        timeout=timeout, check=False,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("package", "name"),
+    [("sim_world", "arena"), ("swarm_rl", "controller"), ("swarm_rl", "recorder")],
+)
+def test_executable_resolves_through_the_ament_index(package: str, name: str) -> None:
+    from ament_index_python.packages import get_package_prefix
+
+    path = Path(executable(package, name))
+    assert path == Path(get_package_prefix(package)) / "lib" / package / name
+    assert path.read_text().startswith("#!/usr/bin/env python3\n")
+    assert "--ros-args" in _run([str(path), "--help"]).stdout
+
+
+def test_arena_starts_and_names_the_missing_controllers() -> None:
+    arena = executable("sim_world", "arena")
+    done = _run([arena, "--robots", "3", "--ros-args", "-p", "arena.startup_timeout:=1.0"])
+    assert done.returncode == 2
+    assert "no controller matched for robots 0, 1, 2 after 1 s" in done.stderr + done.stdout
+
+
+def test_arena_rejects_a_bad_world_setting_by_name() -> None:
+    arena = executable("sim_world", "arena")
+    done = _run([arena, "--ros-args", "-p", "world.pucks.count:=-4"])
+    assert done.returncode == 2
+    assert "pucks.count" in done.stderr + done.stdout
+
+
+def test_controller_takes_its_id_from_the_namespace_and_stops_on_sigint(tmp_path: Path) -> None:
+    group = Group(tmp_path, child_environment())
+    controller = executable("swarm_rl", "controller")
+    group.start("c", [sys.executable, controller, "--ros-args", "-r", "__ns:=/robot_3"])
+    log = tmp_path / "c.log"
+    deadline = time.monotonic() + 60
+    while "ready" not in log.read_text():  # its log is the only sign it is up
+        assert group.procs["c"].poll() is None and time.monotonic() < deadline, log.read_text()
+        time.sleep(0.05)
+    assert "robots [3] ready" in log.read_text()
+    group.procs["c"].send_signal(signal.SIGINT)
+    assert group.wait("c", timeout=20) == 0
+
+
+def test_controller_without_a_robot_id_says_how_to_give_one() -> None:
+    done = _run([executable("swarm_rl", "controller")])
+    assert done.returncode == 2 and "__ns:=/robot_3" in done.stderr + done.stdout
+
+
+def test_recorder_refuses_to_overwrite_a_bag(tmp_path: Path) -> None:
+    done = _run([executable("swarm_rl", "recorder"), "--out", str(tmp_path)])
+    assert done.returncode == 2 and "already exists" in done.stderr
+
+
+@pytest.fixture
+def ros_args(request):
+    import rclpy
+
+    rclpy.init(args=["node", "--ros-args", *request.param])
+    yield
+    rclpy.shutdown()
+
+
+@pytest.mark.parametrize(
+    "ros_args",
+    [["-p", "world.pucks.count:=3", "-p", "arena.mode:=realtime", "-p", "robots:=2",
+      "-p", 'world.arena.bases:="[{centre: [0.3, 0.3], radius: 0.1}]"']],
+    indirect=True,
+)  # fmt: skip
+def test_every_world_setting_is_a_described_parameter_and_overrides_apply(ros_args) -> None:
+    from sim_world.ros.arena import ArenaNode
+
+    config = load_world_config(None, "arena1")
+    node = ArenaNode(config, load_ros_config().arena, robots=4, seed=0)
+    try:
+        for info in configio.fields(config):
+            descriptor = node.describe_parameter(f"world.{info.name}")
+            assert descriptor.read_only and descriptor.description.startswith(info.description)
+        assert node.config.pucks.count == 3 and node.settings.mode == "realtime"
+        assert node.robots == 2 and len(node.obs_pubs) == 2
+        assert node.config.arena.bases[0].centre == (0.3, 0.3)
+        assert node.config.arena.bases[0].radius == 0.1
+        assert node.config.robot == config.robot  # untouched settings keep the YAML's values
+    finally:
+        node.destroy_node()
+
+
+@pytest.mark.parametrize(
+    "ros_args", [["-p", "robot.method.name:=random", "-p", "controller.learning:=false"]],
+    indirect=True,
+)  # fmt: skip
+def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
+    from swarm_rl.ros.controller import ControllerNode
+
+    config = load_robot_config()
+    node = ControllerNode(2, 5, config, load_ros_config().controller, "arena1", "")
+    try:
+        assert node.get_parameter("use_sim_time").value is True
+        assert node.config.method.name == "random" and node.brain.learning is False
+        assert node.robot == 2 and node.seed == 5
+        names = {f"robot.{info.name}" for info in configio.fields(config)}
+        assert names <= set(node._parameters)
+    finally:
+        node.destroy_node()
