@@ -155,3 +155,26 @@ def test_bag_cli_rejects_a_directory_without_a_bag(tmp_path: Path) -> None:
     done = subprocess.run([sys.executable, "-m", "swarm_rl.bag", "summary", str(tmp_path)],
                           env=child_environment(), capture_output=True, text=True)  # fmt: skip
     assert done.returncode == 2 and "no rosbag2 bag here" in done.stderr
+
+
+def test_vote_counts_keep_only_the_learners_that_saw_a_robot() -> None:
+    from swarm_rl.bag.plots import vote_counts
+    from swarm_rl.bag.reader import Decisions, Run
+
+    votes = np.array([[0, 1, 2, 3, 4, 5, 6, 7], [5, 1, 2, 3, 4, 6, 6, 7]])
+    state = np.zeros((2, 8), dtype=np.int64)
+    state[0, 0] = 1  # stage 0: sensor 0 blocked, voted 0
+    state[1, 0] = 1  # stage 1: sensors 0 and 5 blocked, voted 5 and 6
+    state[1, 5] = 1
+    empty = np.zeros(2)
+    d = Decisions(
+        tick=np.arange(2), stage=np.arange(2), action=np.zeros(2, int), votes=votes,
+        sensor_state=state, previous_valid=np.zeros(2, bool), previous_reward=empty,
+        previous_collision_time=empty, previous_productive_time=empty,
+    )  # fmt: skip
+    run = Run.__new__(Run)
+    run.decisions = {0: d}
+    counts = vote_counts(run)
+    expected = np.zeros((8, 8), dtype=np.int64)
+    expected[0, 0] = expected[0, 5] = expected[5, 6] = 1
+    np.testing.assert_array_equal(counts, expected)

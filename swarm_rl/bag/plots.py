@@ -66,12 +66,18 @@ def _mean(values: np.ndarray, valid: np.ndarray) -> float:
 
 
 def vote_counts(run: Run) -> np.ndarray:
-    """(8 learners, 8 directions) how often learner i voted for direction j, all robots."""
+    """(8 learners, 8 directions) how often learner i voted for direction j, all robots.
+
+    Only the votes of learners whose sensor saw a robot count: a clear
+    sensor's learner always recommends its own direction (paper Section 4.1),
+    which would swamp the learned votes on the diagonal.
+    """
     counts = np.zeros((8, 8), dtype=np.int64)
     for d in run.decisions.values():
         if d.votes.shape[1] == 8:
             for sensor in range(8):
-                counts[sensor] += np.bincount(d.votes[:, sensor], minlength=8)[:8]
+                learned = d.votes[d.sensor_state[:, sensor] > 0, sensor]
+                counts[sensor] += np.bincount(learned, minlength=8)[:8]
     return counts
 
 
@@ -82,7 +88,7 @@ def votes(run: Run, path: Path) -> Path:
     if counts.any():
         image = ax.imshow(counts, cmap="viridis")
         ax.set_yticks(range(8), [f"sensor {i} ({45 * i}°)" for i in range(8)])
-        ax.set(title="How often each learner voted for each direction")
+        ax.set(title="Votes of the learners whose sensor saw a robot")
     else:
         actions = np.zeros((max(run.decisions, default=-1) + 1, 8), dtype=np.int64)
         for robot, d in run.decisions.items():

@@ -42,6 +42,8 @@ class Decisions:
     action: np.ndarray
     votes: np.ndarray
     """(S, 8) per-sensor votes (modular), or (S, 0)."""
+    sensor_state: np.ndarray
+    """(S, 8) each sensor learner's state (0 = clear)."""
     previous_valid: np.ndarray
     previous_reward: np.ndarray
     previous_collision_time: np.ndarray
@@ -187,6 +189,9 @@ def _decisions(msgs: list[Any]) -> Decisions:
         stage=np.array([m.stage for m in msgs], dtype=np.int64),
         action=np.array([m.action for m in msgs], dtype=np.int64),
         votes=votes.astype(np.int64),
+        sensor_state=np.array([np.asarray(m.sensor_state) for m in msgs], dtype=np.int64).reshape(
+            len(msgs), 8
+        ),
         previous_valid=np.array([m.previous_valid for m in msgs], dtype=bool),
         previous_reward=np.array([m.previous_reward for m in msgs], dtype=float),
         previous_collision_time=np.array([m.previous_collision_time for m in msgs], dtype=float),
