@@ -22,11 +22,11 @@ import pymunk.batch as pb
 
 from sim_world.config import WorldConfig
 
-__all__ = ["Arena"]
+__all__ = ["SPARE_ROWS", "Arena"]
 
 _POSE = pb.BodyFields.ANGLE | pb.BodyFields.POSITION
 _DRIVE = pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
-_SPARE_ROWS = 4
+SPARE_ROWS = 4
 _WALL_THICKNESS = 0.5  # m, far more than a robot moves in a step
 
 
@@ -50,7 +50,17 @@ _check_layouts()
 class Arena:
     """The physics of one world with `poses.shape[0]` robots at `poses` (x, y, theta)."""
 
-    def __init__(self, config: WorldConfig, poses: np.ndarray) -> None:
+    def __init__(
+        self,
+        config: WorldConfig,
+        poses: np.ndarray,
+        drive: np.ndarray | None = None,
+        pose_rows: np.ndarray | None = None,
+    ) -> None:
+        """`drive` ((robots + 1, 3)) and `pose_rows` ((robots + 1 + SPARE_ROWS, 3)), optional,
+        are C-contiguous float arrays to use as `drive` and for `pose` (a batch of
+        worlds passes slices of its own arrays, to fill and read them all at once).
+        """
         physics = config.physics
         self.robots = poses.shape[0]
         self.substep = config.dt / physics.substeps
@@ -76,18 +86,28 @@ class Arena:
         self._out = pb.Buffer()
         # One drive record per body, the static body's last and always zero:
         # set_space_bodies reads a record for every body in the space.
-        self.drive = np.zeros((self.robots + 1, 3))
+        self.drive = self._buffer(drive, self.robots + 1)
         self._in = pb.Buffer()
         self._in.set_float_buf(self.drive)
         self._check_order([b.id for b in bodies] + [space.static_body.id])
         space.step(0.0)  # runs pymunk's one-off checks of the new bodies
         # theta, x, y per body, and spare rows: Chipmunk's append grows (moves)
         # an array that is about to fill up, which must not happen to numpy's.
-        self._pose_rows = np.zeros((self.robots + 1 + _SPARE_ROWS, 3))
+        self._pose_rows = self._buffer(pose_rows, self.robots + 1 + SPARE_ROWS)
         self.pose = self._pose_rows[: self.robots + 1]
         self._fast = None
         if _FastIO.available():
             self._fast = _FastIO(space, self.drive, self._pose_rows)
+
+    @staticmethod
+    def _buffer(given: np.ndarray | None, rows: int) -> np.ndarray:
+        if given is None:
+            return np.zeros((rows, 3))
+        ok = given.shape == (rows, 3) and given.dtype == np.float64
+        if not ok or not given.flags.c_contiguous:
+            raise ValueError(f"Arena buffers must be C-contiguous float64 ({rows}, 3)")
+        given[:] = 0.0
+        return given
 
     @staticmethod
     def _add_walls(space: pymunk.Space, side: float) -> None:
@@ -116,9 +136,13 @@ class Arena:
 
         Writes the new poses as rows (theta, x, y) into `out`, shape (robots, 3).
         """
+        self.advance()
+        out[:] = self.pose[: self.robots]
+
+    def advance(self) -> None:
+        """`step`, leaving the new poses (theta, x, y) in ``self.pose[:-1]`` only."""
         if self._fast is not None:
             self._fast.step(self.substep, self.substeps)
-            out[:] = self.pose[: self.robots]
             return
         space = self.space
         pb.set_space_bodies(space, _DRIVE, self._in)
@@ -126,7 +150,7 @@ class Arena:
             space.step(self.substep)
         self._out.clear()
         pb.get_space_bodies(space, _POSE, self._out)
-        out[:] = np.frombuffer(self._out.float_buf()).reshape(-1, 3)[: self.robots]
+        self.pose[:] = np.frombuffer(self._out.float_buf()).reshape(-1, 3)
 
 
 class _FastIO:

@@ -14,7 +14,7 @@ import numpy as np
 
 from sim_world.config import WorldConfig
 
-__all__ = ["PlacementError", "check_fits", "free_puck_spot", "start_poses"]
+__all__ = ["PlacementError", "check_fits", "free_puck_spot", "free_spot_among", "start_poses"]
 
 _CHUNK = 64  # candidates drawn at a time
 _HEX_DENSITY = math.pi / (2.0 * math.sqrt(3.0))  # densest packing of equal discs
@@ -86,21 +86,43 @@ def free_puck_spot(
     other `pucks` (shape (P, 2)) and no robot body (centres `robots`, (N, 2)).
     Raises `PlacementError` after ``pucks.spawn_attempts`` failed draws.
     """
+    pucks = np.asarray(pucks, dtype=float).reshape(-1, 2)
+    robots = np.asarray(robots, dtype=float).reshape(-1, 2)
+    return free_spot_among(config, rng, pucks[:0], pucks, robots)
+
+
+def free_spot_among(
+    config: WorldConfig,
+    rng: np.random.Generator,
+    pucks_before: np.ndarray,
+    pucks_after: np.ndarray,
+    robots: np.ndarray,
+) -> np.ndarray:
+    """`free_puck_spot` with the other pucks given in two parts, (P1, 2) and (P2, 2).
+
+    The same draws and the same spot as `free_puck_spot`: each candidate is
+    tested against every base, puck and robot with the same squared
+    distances and bounds, all obstacles in one (candidates, obstacles) array.
+    """
     side, rp = config.arena.side, config.pucks.radius
     centres, radii = config.arena.base_centres(), config.arena.base_radii()
-    near_puck = (2.0 * rp) ** 2
-    near_robot = (rp + config.robot.radius) ** 2
-    near_base = (radii + rp) ** 2
+    pucks = len(pucks_before) + len(pucks_after)
+    obstacles = np.concatenate((centres, pucks_before, pucks_after, robots))
+    bounds = np.empty(len(obstacles))
+    bounds[: len(centres)] = (radii + rp) ** 2
+    bounds[len(centres) : len(centres) + pucks] = (2.0 * rp) ** 2
+    bounds[len(centres) + pucks :] = (rp + config.robot.radius) ** 2
+    ox, oy = obstacles[:, 0].copy(), obstacles[:, 1].copy()
     tried = 0
     while tried < config.pucks.spawn_attempts:
         cand = rng.uniform(rp, side - rp, size=(_CHUNK, 2))
         tried += _CHUNK
-        ok = (((cand[:, None, :] - centres[None]) ** 2).sum(axis=2) >= near_base).all(axis=1)
-        if len(pucks):
-            ok &= (((cand[:, None, :] - pucks[None]) ** 2).sum(axis=2) >= near_puck).all(axis=1)
-        if len(robots):
-            ok &= (((cand[:, None, :] - robots[None]) ** 2).sum(axis=2) >= near_robot).all(axis=1)
-        hits = np.flatnonzero(ok)
+        # dx^2 + dy^2 per (candidate, obstacle), as ((c - o)^2).sum(axis=-1) adds them
+        dx = cand[:, 0:1] - ox
+        dy = cand[:, 1:2] - oy
+        d2 = np.multiply(dx, dx, out=dx)
+        d2 += np.multiply(dy, dy, out=dy)
+        hits = np.logical_and.reduce(d2 >= bounds, axis=1).nonzero()[0]
         if hits.size:
             return cand[hits[0]]
     raise PlacementError(

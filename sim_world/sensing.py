@@ -39,9 +39,11 @@ TWO_PI = 2.0 * math.pi
 _SECTOR_ANGLES = np.arange(SECTORS) * (TWO_PI / SECTORS)
 _SECTOR_UNITS = np.exp(1j * _SECTOR_ANGLES)  # e^{i k 45 deg}
 _SECTOR_WIDTH = TWO_PI / SECTORS
+_FEW_ROWS = 128  # walls(): up to this many rows, one gather beats four slices
 _INF_KEY = np.array(np.inf).view(np.int64).item()  # bit pattern of +inf
-# Observation.kinds from (in range) + (robot seen): none, wall, robot.
-_KIND_OF = np.array([KIND_NONE, KIND_WALL, KIND_ROBOT], dtype=np.uint8)
+# Observation.kinds is 2 * (in range) - (robot seen), which needs these values
+if (KIND_NONE, KIND_ROBOT, KIND_WALL) != (0, 1, 2):
+    raise RuntimeError("sim_world.sensing assumes kinds none 0, robot 1, wall 2")
 
 
 def wrap_angle(angle: np.ndarray) -> np.ndarray:
@@ -121,6 +123,15 @@ class SensorModel:
         self._sq = np.empty((*dense[:2], 2 * robots))
         self._d2 = np.empty(dense)
         self._near = np.empty(dense, dtype=bool)
+        self._dz_flat, self._d2_flat = self._dz.reshape(-1), self._d2.reshape(-1)
+        self._near_flat = self._near.reshape(-1)
+        # flat index of each robot's pair with itself, excluded from the pairs
+        self._self_pairs = np.arange(rows) * robots + np.arange(rows) % robots
+        # a dense cell's observer row and other robot's index (gathers beat divmod)
+        self._obs_of, self._local_of = np.divmod(np.arange(rows * robots), robots)
+        # sector k sees wall j through direction m = (2j - k) mod 8: (4, 8) indices
+        self._wall_direction = (2 * np.arange(4)[:, None] - np.arange(SECTORS)) % SECTORS
+        self._best = np.empty(rows * SECTORS, dtype=np.int64)
 
     def walls(self, xy: np.ndarray, unit: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Walls per sector: ((B, 8) distance from each robot's centre to the nearest
@@ -135,12 +146,23 @@ class SensorModel:
         c, s = g.real, np.abs(g.imag)  # cos |g|, sin |g|
         # cos(max(|g| - hw, 0)); a wall 90 deg or more off the sector is not
         # in it and reads at least 1e12 times its distance, far out of range.
-        cos_off = np.where(c >= self._cos_hw, 1.0, c * self._cos_hw + s * self._sin_hw)
-        inverse = 1.0 / np.maximum(cos_off, 1e-12)
+        cos_off = c * self._cos_hw
+        cos_off += s * self._sin_hw
+        cos_off = np.where(c >= self._cos_hw, 1.0, cos_off)
+        np.maximum(cos_off, 1e-12, out=cos_off)
+        inverse = np.divide(1.0, cos_off, out=cos_off)
         perp = np.concatenate((self.side - xy, xy), axis=1)  # (B, 4)
+        if len(xy) <= _FEW_ROWS:  # fewer, larger numpy calls
+            # (B, 4, 8): wall j's distance in sector k, through direction (2j - k) mod 8
+            each = inverse[:, self._wall_direction]
+            each *= perp[:, :, None]
+            dist = np.minimum(each[:, 0], each[:, 1])
+            np.minimum(dist, each[:, 2], out=dist)
+            np.minimum(dist, each[:, 3], out=dist)
+            return dist, perp
         # Sector k sees wall j through direction m = (2j - k) mod 8, which is
         # column (k + 7 - 2j) mod 8 of the reversed directions: a plain slice
-        # of them written out twice.
+        # of them written out twice (no gather: faster for many rows).
         twice = np.concatenate((inverse[:, ::-1], inverse[:, ::-1]), axis=1)
         dist = perp[:, 0:1] * twice[:, 7:15]
         for j, shift in ((1, 5), (2, 3), (3, 1)):
@@ -148,31 +170,32 @@ class SensorModel:
         return dist, perp
 
     def _pairs(self, xy: np.ndarray) -> tuple[np.ndarray, ...]:
-        # Ordered pairs (a, b) of one world within reach, sorted by a then b:
-        # observer row, b's index in its world, offset b - a (complex, m) and
-        # its squared length. A robot's pair with itself is included (offset
-        # 0); `_candidates` gives it no sectors.
+        # Ordered pairs (a, b), a != b, of one world within reach, sorted by a
+        # then b: observer row, b's index in its world, offset b - a (complex,
+        # m) and its squared length.
         n = self.robots
         z = xy.view(complex).reshape(self.worlds, n)
         np.subtract(z[:, None, :], z[:, :, None], out=self._dz)
         np.square(self._dz.view(float), out=self._sq)
         np.add(self._sq[..., 0::2], self._sq[..., 1::2], out=self._d2)
-        flat = np.flatnonzero(np.less(self._d2, self._reach2, out=self._near))
-        obs, local = np.divmod(flat, n)
-        return obs, local, self._dz.ravel()[flat], self._d2.ravel()[flat]
+        np.less(self._d2, self._reach2, out=self._near)
+        self._near_flat[self._self_pairs] = False
+        flat = self._near_flat.nonzero()[0]
+        return self._obs_of[flat], self._local_of[flat], self._dz_flat[flat], self._d2_flat[flat]
 
     def _candidates(self, frame: np.ndarray, d2: np.ndarray) -> tuple[np.ndarray, ...]:
         # For each pair, the sectors its disc may reach: those within hw + alpha
         # of its bearing, alpha = asin(R / D) being the disc's angular radius
         # (with a hair of margin, so these are a superset; the exact test
-        # follows). Returns each candidate's pair and sector, pairs in order.
+        # follows). Returns each candidate's pair and sector, pairs in order
+        # and each pair's sectors counter-clockwise from its lowest.
         # Angles are in sector widths here; a span past 8 sectors only repeats one.
-        bearing = np.angle(frame) * (1.0 / _SECTOR_WIDTH)
+        bearing = np.arctan2(frame.imag, frame.real)  # what np.angle computes
+        bearing *= 1.0 / _SECTOR_WIDTH
         ratio = self.radius / np.maximum(np.sqrt(d2), self.radius)  # <= 1
         spread = np.arcsin(ratio) * (1.0 / _SECTOR_WIDTH) + self._half_sectors
         low = np.ceil(bearing - spread)
         count = (np.floor(bearing + spread) - low).astype(np.intp) + 1
-        count[d2 == 0.0] = 0  # a robot's pair with itself
         pair = np.repeat(self._arange[: frame.size], count)
         first = np.cumsum(count) - count  # each pair's first candidate
         steps = self._arange[: pair.size] - first[pair]
@@ -190,10 +213,20 @@ class SensorModel:
         another body), which the physics keeps far from happening.
         """
         obs, local, offset, d2 = self._pairs(xy)
-        touch = np.flatnonzero((d2 < self._touch2) & (d2 > 0.0))
+        touch = ((d2 < self._touch2) & (d2 > 0.0)).nonzero()[0]
         contacts = Contacts(obs[touch], offset[touch] / np.sqrt(d2[touch]))
+        best = self._best
+        best.fill(_INF_KEY)
         frame = offset * unit[obs]  # the other's centre in the observer's frame
         pair, sector = self._candidates(frame, d2)
+        if pair.size:
+            self._nearest(best, frame, d2, obs, local, pair, sector)
+        best = best.reshape(-1, SECTORS)
+        dist = (best & self._key_high).view(np.float64)
+        return dist, self._world_base + (best & self._key_low), contacts
+
+    def _nearest(self, best, frame, d2, obs, local, pair, sector) -> None:
+        # Scatter-min of the candidates' keys (distance and index) into best (B * 8,).
         # D sin(delta) and D cos(delta), delta being the angle from the other's
         # centre to the nearest direction inside the sector (delta <= 0: the
         # centre is inside), are the larger of their values for the sector's
@@ -203,23 +236,29 @@ class SensorModel:
         at = frame[pair]
         left = at * self._left[sector]  # D e^{i(g - hw)}
         right = at * self._right[sector]  # D e^{i(g + hw)}
-        off = np.maximum(np.maximum(left.imag, -right.imag), 0.0)  # D sin(delta), clipped
-        off2 = off * off
+        off = np.maximum(left.imag, -right.imag)
+        np.maximum(off, 0.0, out=off)  # D sin(delta), clipped
+        off2 = np.multiply(off, off, out=off)
         r2 = self.radius * self.radius
-        seen = (off2 < r2) & (np.maximum(left.real, right.real) > 0.0)
+        seen = off2 < r2
+        seen &= np.maximum(left.real, right.real) > 0.0
         # Along the nearest direction the disc's near edge lies at D cos(delta)
         # - sqrt(R^2 - D^2 sin^2(delta)) (abs() only guards unseen entries).
-        near = np.sqrt(np.abs(d2[pair] - off2)) - np.sqrt(np.abs(r2 - off2))
+        near = d2[pair] - off2
+        np.sqrt(np.abs(near, out=near), out=near)
+        inner = np.subtract(r2, off2, out=off2)
+        near -= np.sqrt(np.abs(inner, out=inner), out=inner)
         # Nearest and its index in one reduction: non-negative doubles order
         # like their bit patterns, so the low bits can carry the other's index
         # (ties go to the lower index; the distance loses < 1e-12 relative).
-        keys = (near.view(np.int64) & self._key_high) | local[pair]
-        best = np.full(xy.shape[0] * SECTORS, _INF_KEY, dtype=np.int64)
-        target = obs[pair] * SECTORS + sector
-        np.minimum.at(best, target[seen], keys[seen])
-        best = best.reshape(-1, SECTORS)
-        dist = (best & self._key_high).view(np.float64)
-        return dist, self._world_base + (best & self._key_low), contacts
+        keys = near.view(np.int64)
+        keys &= self._key_high
+        keys |= local[pair]
+        target = obs[pair] * SECTORS
+        target += sector
+        # unseen candidates (few: the candidates are nearly exact) get the initial
+        # key, which leaves best as it is: cheaper than selecting the seen ones
+        np.minimum.at(best, target, np.where(seen, keys, _INF_KEY))
 
     def sense(self, xy: np.ndarray, theta: np.ndarray, led: np.ndarray) -> Sensed:
         """Readings for B robots: centres xy (B, 2) m, headings theta (B,) rad, LEDs (B,)."""
@@ -228,16 +267,23 @@ class SensorModel:
         robot, which, contacts = self.robots_seen(xy, unit)
         centre = np.minimum(robot, wall)
         in_range = centre <= self.range_max + self.radius
-        surface = np.maximum(centre - self.radius, self.range_min if self.clamp_below_min else 0.0)
+        surface = np.subtract(centre, self.radius, out=centre)
+        np.maximum(surface, self.range_min if self.clamp_below_min else 0.0, out=surface)
         ranges = np.where(in_range, surface, np.inf)
-        robot_seen = (robot <= wall) & in_range  # a tie goes to the robot
-        kinds = _KIND_OF[in_range.view(np.uint8) + robot_seen.view(np.uint8)]
+        robot_seen = robot <= wall  # a tie goes to the robot
+        robot_seen &= in_range
+        # kinds: 2 in range (wall), 1 robot seen, 0 none
+        kinds = np.left_shift(in_range.view(np.uint8), 1)
+        kinds -= robot_seen.view(np.uint8)
         # The other's heading relative to the observer's, wrapped into (-pi, pi]
         # (both headings are in it, so one turn either way suffices).
-        turn = theta[which] - theta[:, None]
-        turn -= np.where(turn > math.pi, TWO_PI, 0.0)
-        turn += np.where(turn <= -math.pi, TWO_PI, 0.0)
+        turn = theta[which]
+        turn -= theta[:, None]
+        np.subtract(turn, TWO_PI, out=turn, where=turn > math.pi)
+        turn += 0.0  # as the unconditional + 0.0 it replaces: -0.0 becomes 0.0
+        np.add(turn, TWO_PI, out=turn, where=turn <= -math.pi)
         heading = np.where(robot_seen, turn, np.nan)
-        state = np.where(robot_seen, led[which], 0).astype(np.uint8, copy=False)
+        state = led[which].astype(np.uint8, copy=False)
+        state *= robot_seen
         walls = perp < self.radius + self.touch_margin
         return Sensed(ranges, kinds, heading, state, contacts, walls)

@@ -35,8 +35,8 @@ from typing import Any
 import numpy as np
 
 from sim_world.config import WorldConfig
-from sim_world.physics import Arena
-from sim_world.placement import check_fits, free_puck_spot, start_poses
+from sim_world.physics import SPARE_ROWS, Arena
+from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
 from sim_world.seeding import world_rng
 from sim_world.sensing import SensorModel, wrap_angle
 from sim_world.types import Command, Event, Events, Observation
@@ -88,7 +88,13 @@ class WorldBatch:
     def pose(self) -> np.ndarray:
         """(B, 3) x, y (m), theta (rad, in (-pi, pi]) of every robot (a copy)."""
         self._require_reset()
-        return np.column_stack((self._xy, wrap_angle(self._theta)))
+        return self._pose(wrap_angle(self._theta))
+
+    def _pose(self, theta: np.ndarray) -> np.ndarray:
+        pose = np.empty((self.rows, 3))
+        pose[:, :2] = self._xy
+        pose[:, 2] = theta
+        return pose
 
     @property
     def carrying(self) -> np.ndarray:
@@ -145,6 +151,9 @@ class WorldBatch:
         poses = np.empty((self.rows, 3))
         self._pucks = np.empty((self.worlds, cfg.pucks.count, 2))
         self._arenas = []
+        # all worlds' drive records and poses: one assignment fills, one slice reads all
+        self._drives = np.zeros((self.worlds, n + 1, 3))
+        self._poses = np.zeros((self.worlds, n + 1 + SPARE_ROWS, 3))
         for w, rng in enumerate(self._rngs):
             rows = slice(w * n, (w + 1) * n)
             poses[rows] = start_poses(cfg, n, rng) if given_poses is None else given_poses[rows]
@@ -154,10 +163,9 @@ class WorldBatch:
                 for j in range(cfg.pucks.count):
                     spot = free_puck_spot(cfg, rng, self._pucks[w, :j], poses[rows, :2])
                     self._pucks[w, j] = spot
-            self._arenas.append(Arena(cfg, poses[rows]))
+            self._arenas.append(Arena(cfg, poses[rows], self._drives[w], self._poses[w]))
         self._xy = poses[:, :2].copy()
         self._theta = poses[:, 2].copy()
-        self._state = np.empty((self.worlds, n, 3))  # physics out: theta, x, y
         self._carrying = np.zeros(self.rows, dtype=bool)
         self._led = np.zeros(self.rows, dtype=np.uint8)
         self._delivered = np.zeros((self.worlds, len(cfg.arena.bases)), dtype=np.int64)
@@ -209,10 +217,13 @@ class WorldBatch:
                 raise ValueError(f"Command.{name} has non-finite values")
             values.append(value)
         linear, angular, led = values
-        if led.dtype.kind not in "ui" or led.max() > _MAX_LED or led.min() < 0:
+        kind = led.dtype.kind
+        if kind not in "ui" or led.max() > _MAX_LED or (kind == "i" and led.min() < 0):
             raise ValueError(f"Command.led must be integers 0..{_MAX_LED}")
-        linear = np.minimum(np.maximum(linear, -self._max_linear), self._max_linear)
-        angular = np.minimum(np.maximum(angular, -self._max_angular), self._max_angular)
+        linear = np.maximum(linear, -self._max_linear)
+        np.minimum(linear, self._max_linear, out=linear)
+        angular = np.maximum(angular, -self._max_angular)
+        np.minimum(angular, self._max_angular, out=angular)
         return linear, angular, led.astype(np.uint8)
 
     def _drive(self, linear: np.ndarray, angular: np.ndarray) -> None:
@@ -222,21 +233,21 @@ class WorldBatch:
         np.multiply(linear, np.sin(heading), out=velocity[:, 1])
         velocity = self._hold_back(velocity)
         n = self.robots
-        for w, arena in enumerate(self._arenas):
-            drive = arena.drive
-            drive[:n, :2] = velocity[w * n : (w + 1) * n]
-            drive[:n, 2] = angular[w * n : (w + 1) * n]
+        self._drives[:, :n, :2] = velocity.reshape(self.worlds, n, 2)
+        self._drives[:, :n, 2] = angular.reshape(self.worlds, n)
         if self._pool is None:
-            self._step_worlds(range(self.worlds))
+            for arena in self._arenas:
+                arena.advance()
         else:  # Chipmunk runs without the GIL: worlds in threads overlap
             list(self._pool.map(self._step_worlds, self._chunks))
-        state = self._state.reshape(self.rows, 3)
-        self._theta = state[:, 0].copy()
-        self._xy = state[:, 1:].copy()
+        state = self._poses[:, :n]  # theta, x, y
+        # fresh contiguous arrays (copies: the physics overwrites its poses)
+        self._theta = np.ascontiguousarray(state[:, :, 0].reshape(self.rows))
+        self._xy = np.ascontiguousarray(state[:, :, 1:].reshape(self.rows, 2))
 
     def _step_worlds(self, worlds: Sequence[int]) -> None:
         for w in worlds:
-            self._arenas[w].step(self._state[w])
+            self._arenas[w].advance()
 
     def _hold_back(self, velocity: np.ndarray) -> np.ndarray:
         """(B, 2) commanded velocities less their parts into bodies already touched.
@@ -249,31 +260,31 @@ class WorldBatch:
         at once whose corrected velocity would point backwards stops instead.
         """
         contacts, walls = self._sensed.contacts, self._sensed.walls
-        touching_walls = walls.any()
+        touching_walls = np.logical_or.reduce(walls, axis=None)
         if not contacts.rows.size and not touching_walls:
             return velocity
         out = velocity.copy()
         if contacts.rows.size:
             n = contacts.normals.view(float).reshape(-1, 2)
-            into = np.maximum((velocity[contacts.rows] * n).sum(axis=1), 0.0)
+            into = np.maximum(np.add.reduce(velocity[contacts.rows] * n, axis=1), 0.0)
             out[:, 0] -= np.bincount(contacts.rows, into * n[:, 0], minlength=self.rows)
             out[:, 1] -= np.bincount(contacts.rows, into * n[:, 1], minlength=self.rows)
         if touching_walls:  # walls x = side, y = side (positive), x = 0, y = 0 (negative)
             blocked = walls[:, :2] & (out > 0.0) | walls[:, 2:] & (out < 0.0)
             out[blocked] = 0.0
-        backwards = (out * velocity).sum(axis=1) < 0.0
+        backwards = np.add.reduce(out * velocity, axis=1) < 0.0
         out[backwards] = 0.0
         return out
 
     def _deliver(self, events: Events) -> None:
-        if not self._carrying.any():
+        if not np.logical_or.reduce(self._carrying):
             return
         dx = self._xy[:, 0:1] - self._centres[:, 0]
         dy = self._xy[:, 1:2] - self._centres[:, 1]
         inside = (dx * dx + dy * dy < self._radii2) & self._carrying[:, None]
-        if not inside.any():
+        if not np.logical_or.reduce(inside, axis=None):
             return
-        for row in np.flatnonzero(inside.any(axis=1)):
+        for row in np.logical_or.reduce(inside, axis=1).nonzero()[0]:
             base = int(np.argmax(inside[row]))
             self._carrying[row] = False
             events.delivered[row] = True
@@ -290,11 +301,11 @@ class WorldBatch:
         dy = self._xy[:, 1].reshape(shape) - self._pucks[:, None, :, 1]
         d2 = dx * dx + dy * dy  # (W, N, P)
         reach = d2 <= self._pickup2
-        if not reach.any():
+        if not np.logical_or.reduce(reach, axis=None):
             return
         reach &= ~self._carrying.reshape(shape)
         self._moved: dict[int, set[int]] = {}
-        for w, i in zip(*np.nonzero(reach.any(axis=2)), strict=True):
+        for w, i in zip(*reach.any(axis=2).nonzero(), strict=True):
             self._take(int(w), int(i), d2[w, i], reach[w, i], events)
 
     def _take(self, w: int, i: int, d2: np.ndarray, reach: np.ndarray, events: Events) -> None:
@@ -310,9 +321,10 @@ class WorldBatch:
         self._carrying[row] = True
         events.picked_up[row] = True
         events.records.append(Event("pickup", self.tick, row, float(x), float(y), -1))
-        others = np.delete(self._pucks[w], j, axis=0)
-        robots = self._xy[w * self.robots : (w + 1) * self.robots]
-        self._pucks[w, j] = free_puck_spot(self.config, self._rngs[w], others, robots)
+        pucks, robots = self._pucks[w], self._xy[w * self.robots : (w + 1) * self.robots]
+        self._pucks[w, j] = free_spot_among(
+            self.config, self._rngs[w], pucks[:j], pucks[j + 1 :], robots
+        )
 
     def _fresh_mask(self, w: int) -> np.ndarray:
         mask = np.ones(self.config.pucks.count, dtype=bool)
@@ -330,7 +342,7 @@ class WorldBatch:
             kinds=sensed.kinds,
             neighbour_heading=sensed.neighbour_heading,
             neighbour_state=sensed.neighbour_state,
-            pose=np.column_stack((self._xy, theta)),
+            pose=self._pose(theta),
             carrying=self._carrying.copy(),
         )
 

@@ -34,7 +34,9 @@ def kernel(sigma: float, unit: str) -> np.ndarray:
 def distribution(votes: np.ndarray, weights: np.ndarray) -> np.ndarray:
     """Fused distributions (M, 8) from votes (M, L) heading indices and `kernel` weights."""
     # ufunc reductions directly: these arrays are tiny and called once per stage
-    fused = np.add.reduce(weights[votes], axis=1)  # sum over the votes of their rows
+    # the sum over the votes of their rows, votes in order (as a reduction over
+    # axis 1 of weights[votes] adds them); the vote-major gather is faster
+    fused = np.add.reduce(weights[votes.T], axis=0)
     return fused / np.add.reduce(fused, axis=1, keepdims=True)
 
 

@@ -169,9 +169,18 @@ class ModularMethod(Method):
         # 8 tie-break offsets in 0..7 from one draw: 3 bits each
         bits = (stage.uniforms[:, 2] * 2**24).astype(np.int64)
         offsets = (bits[:, None] >> _SHIFTS) & 7
-        chosen = self.learner.choose(stage.rows, stage.sensor_state, offsets, greedy=not learning)
-        # a clear sensor's learner recommends its own direction (paper Section 4.1)
-        votes = np.where(stage.block, chosen, _OWN_DIRECTION)
+        # a clear sensor's learner recommends its own direction (paper Section 4.1);
+        # only the blocked sensors' learners are asked (the others' answers are unused)
+        votes = np.repeat(_OWN_DIRECTION, len(stage.rows), axis=0)
+        robot, sensor = stage.block.nonzero()
+        if robot.size:
+            votes[robot, sensor] = self.learner.choose(
+                stage.rows[robot],
+                stage.sensor_state[robot, sensor],
+                offsets[robot, sensor],
+                greedy=not learning,
+                learners=sensor,
+            )
         dist = council.distribution(votes, self.kernel)
         action = council.sample(dist, stage.uniforms[:, 3])
         heading = actions.vectorial_heading(action)

@@ -38,7 +38,9 @@ class RobotStreams:
         self._keys = [
             robot_stream(int(s), int(i)) for s, i in zip(self.seeds, self.robot_ids, strict=True)
         ]
-        self._block = np.empty((len(self.seeds), BLOCK_TICKS, PER_TICK))
+        # tick-major, so that one tick's draws of all robots are contiguous
+        # (robot-major, a tick's rows lay BLOCK_TICKS * PER_TICK doubles apart)
+        self._block = np.empty((BLOCK_TICKS, len(self.seeds), PER_TICK))
         self.ticks = 0
         """Ticks consumed so far (the whole random state)."""
         self._loaded = -1
@@ -46,7 +48,7 @@ class RobotStreams:
     def _fill(self, block: int) -> None:
         for row, key in enumerate(self._keys):
             child = np.random.SeedSequence(key.entropy, spawn_key=(*key.spawn_key, block))
-            self._block[row] = np.random.default_rng(child).random((BLOCK_TICKS, PER_TICK))
+            self._block[:, row] = np.random.default_rng(child).random((BLOCK_TICKS, PER_TICK))
         self._loaded = block
 
     def next(self) -> np.ndarray:
@@ -55,7 +57,7 @@ class RobotStreams:
         if block != self._loaded:
             self._fill(block)
         self.ticks += 1
-        return self._block[:, row, :]
+        return self._block[row]
 
     def seek(self, ticks: int) -> None:
         """Continue as if `ticks` ticks had been consumed (resuming a saved run)."""

@@ -218,7 +218,8 @@ class RobotBatch:
         tick = int(obs.tick)
         expected = tick * self._dt
         # the first row stands for all: a world's rows share one clock
-        if abs(float(np.ravel(obs.time)[0]) - expected) > 1e-6 * max(1.0, expected):
+        time = obs.time if isinstance(obs.time, float) else float(np.ravel(obs.time)[0])
+        if abs(time - expected) > 1e-6 * max(1.0, expected):
             raise ValueError(
                 f"observation time {obs.time} s at tick {tick} does not match the robot's "
                 f"control period {self._dt} s (foraging.control_period must equal the world's dt)"
@@ -241,8 +242,8 @@ class RobotBatch:
         home = self._home_heading(pose)
         starts = any_block & ~self._avoiding
         self.decisions = None
-        if starts.any():
-            rows = np.flatnonzero(starts)
+        if np.logical_or.reduce(starts):
+            rows = starts.nonzero()[0]
             self._begin_stages(rows, tick, obs, block, ranges, kinds, carrying, theta, home, u)
         self._steer(tick, near & (kinds == KIND_WALL), carrying, theta, home, u)
         return self._control(theta, carrying)
@@ -269,7 +270,7 @@ class RobotBatch:
         target = np.where(free & carrying, home, target)
         # only walls ahead (sensors 7, 0, 1) turn the robot back
         wall = free & (wall_near[:, 0] | wall_near[:, 1] | wall_near[:, 7])
-        if wall.any():
+        if np.logical_or.reduce(wall):
             # walls never start a stage: turn back into the arena at a random angle
             back = theta + np.pi + u[:, 1] * (2.0 * self._wall_spread) - self._wall_spread
             target = np.where(wall, back, target)
@@ -281,7 +282,8 @@ class RobotBatch:
         fc = self.config.foraging
         angular = np.minimum(np.maximum(fc.heading_gain * error, -self._w_max), self._w_max)
         linear = (np.abs(error) <= self._turn_limit) * fc.cruise_speed
-        led = np.where(self._avoiding, LED_AVOIDING, carrying + LED_SEARCHING).astype(np.uint8)
+        led = carrying.view(np.uint8) + np.uint8(LED_SEARCHING)  # 1, or 2 when carrying
+        led[self._avoiding] = LED_AVOIDING
         return Command(linear=linear, angular=angular, led=led)
 
     def _begin_stages(self, rows, tick, obs, block, ranges, kinds, carrying, theta, home, u):

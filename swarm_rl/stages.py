@@ -69,7 +69,7 @@ class StageBook:
         prev = self.previous[rows]
         value = rewards.reward(self.reward_config, c, p, prev[:, _N])
         cv, pv, vv = c, p, value  # the completed stages' values
-        if not valid.all():
+        if not np.logical_and.reduce(valid):
             rows, prev, length, next_full = (
                 rows[valid],
                 prev[valid],
@@ -79,7 +79,12 @@ class StageBook:
             cv, pv, vv = c[valid], p[valid], value[valid]
             c, p, value = (np.where(valid, x, np.nan) for x in (c, p, value))
         if len(rows):
-            self.totals[rows] += np.array((np.ones_like(cv), cv, pv, vv)).T
+            done = np.empty((len(rows), 4))  # columns _DONE, _C, _P, _R
+            done[:, _DONE] = 1.0
+            done[:, _C] = cv
+            done[:, _P] = pv
+            done[:, _R] = vv
+            self.totals[rows] += done
         if learning and len(rows):
             method.learn(
                 Transition(

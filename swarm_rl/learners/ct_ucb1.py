@@ -72,14 +72,25 @@ class CTUCB1:
         return rows[:, None] * self._robot_stride + self._learner_offset + states
 
     def choose(
-        self, rows: np.ndarray, states: np.ndarray, offsets: np.ndarray, greedy: bool
+        self,
+        rows: np.ndarray,
+        states: np.ndarray,
+        offsets: np.ndarray,
+        greedy: bool,
+        learners: np.ndarray | None = None,
     ) -> np.ndarray:
         """Every learner's arm (M, L) for robots `rows` (M,) in `states` (M, L).
 
         `offsets` (M, L) ints in 0..A-1 break ties (the robot's own draws).
+        With `learners`, only some learners choose: rows, learners, states and
+        offsets are then all (K,), one per (robot, learner), and so is the
+        result (each learner's choice is independent of the others').
         """
-        cells = self._cells(rows, states)
-        value = self._values_by_cell[cells]  # (M, L, A)
+        if learners is None:
+            cells = self._cells(rows, states)
+        else:
+            cells = rows * self._robot_stride + self._learner_offset[learners] + states
+        value = self._values_by_cell[cells]  # (M, L, A) or (K, A)
         count = self._counts_by_cell[cells]
         tried = count > 0
         if greedy:
@@ -87,11 +98,16 @@ class CTUCB1:
             return argmax_rotated(np.where(tried, value, -np.inf), offsets)
         # UCB1: v_a + c (x_max - x_min) sqrt(2 ln n / n_a); untried arms first
         spread = self.rate_max[rows] - self.rate_min[rows]
-        scale = self.exploration * np.where(spread > 0, spread, 1.0)
-        log_n = np.log(np.maximum(np.add.reduce(count, axis=2), 1))
-        bonus = np.sqrt((2.0 * log_n)[:, :, None] / np.maximum(count, 1))
-        score = np.where(tried, value + scale[:, None, None] * bonus, np.inf)
-        return argmax_rotated(score, offsets)
+        scale = np.where(spread > 0, spread, 1.0)
+        scale *= self.exploration
+        log_n = np.log(np.maximum(np.add.reduce(count, axis=-1), 1))
+        log_n *= 2.0
+        # the same operations as v + scale * sqrt(2 ln n / max(n_a, 1)), in place
+        bonus = np.divide(log_n[..., None], np.maximum(count, 1))
+        np.sqrt(bonus, out=bonus)
+        bonus *= scale.reshape(scale.shape + (1,) * (count.ndim - 1))
+        bonus += value
+        return argmax_rotated(np.where(tried, bonus, np.inf), offsets)
 
     def update(
         self, rows: np.ndarray, states: np.ndarray, arms: np.ndarray, rate_sample: np.ndarray
@@ -107,8 +123,9 @@ class CTUCB1:
         values = self.values.reshape(-1)
         counts = self.counts.reshape(-1)
         old = values[flat]
+        pulls = counts[flat]
         sample = rate_sample[:, None]
-        values[flat] = np.where(counts[flat] == 0, sample, old + self.rate * (sample - old))
-        counts[flat] += 1
+        values[flat] = np.where(pulls == 0, sample, old + self.rate * (sample - old))
+        counts[flat] = pulls + 1  # the cells are distinct (rows and learners are)
         self.rate_min[rows] = np.minimum(self.rate_min[rows], rate_sample)
         self.rate_max[rows] = np.maximum(self.rate_max[rows], rate_sample)
