@@ -11,14 +11,13 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 from pathlib import Path
 from typing import Annotated
 
 import numpy as np
 from pydantic import Field
 
-from sim_world.configio import Config, ConfigError, from_mapping, load
+from sim_world.configio import Config, ConfigError, from_mapping, load, packaged_config
 
 __all__ = [
     "SECTORS",
@@ -171,15 +170,7 @@ class WorldConfig(Config):
 
 def default_config_path() -> Path:
     """The packaged ``world.yaml``: this checkout's ``config/``, else the installed share/."""
-    here = Path(__file__).resolve().parent.parent / "config" / "world.yaml"
-    candidates = [here, Path(sys.prefix) / "share" / "swarm_rl" / "config" / "world.yaml"]
-    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
-        if prefix:
-            candidates.append(Path(prefix) / "share" / "swarm_rl" / "config" / "world.yaml")
-    for path in candidates:
-        if path.is_file():
-            return path
-    raise ConfigError("world.yaml not found; looked in: " + ", ".join(map(str, candidates)))
+    return packaged_config("world.yaml")
 
 
 def _check_geometry(config: WorldConfig, source: str) -> None:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +37,7 @@ __all__ = [
     "from_mapping",
     "load",
     "overrides_from_arguments",
+    "packaged_config",
     "with_overrides",
 ]
 
@@ -101,6 +103,21 @@ def load(cls: type[C], path: str | os.PathLike[str], section: str | None = None)
         data = data[section]
         return from_mapping(cls, data, f"{path} [{section}]")
     return from_mapping(cls, data, str(path))
+
+
+def packaged_config(filename: str) -> Path:
+    """The project's YAML file `filename`: this checkout's ``config/``, else an installed one.
+
+    setup.py installs ``config/*.yaml`` to ``<prefix>/share/swarm_rl/config/``;
+    the prefixes tried are this interpreter's and those of ``AMENT_PREFIX_PATH``.
+    """
+    candidates = [Path(__file__).resolve().parent.parent / "config" / filename]
+    prefixes = [sys.prefix, *os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep)]
+    candidates += [Path(p, "share", "swarm_rl", "config", filename) for p in prefixes if p]
+    for path in candidates:
+        if path.is_file():
+            return path
+    raise ConfigError(f"{filename} not found; looked in: " + ", ".join(map(str, candidates)))
 
 
 @dataclass(frozen=True)

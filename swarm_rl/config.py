@@ -8,14 +8,12 @@ only in keys ending in ``_deg``; everything else is SI.
 
 from __future__ import annotations
 
-import os
-import sys
 from pathlib import Path
 from typing import Literal
 
 from pydantic import Field
 
-from sim_world.configio import Config, ConfigError, load
+from sim_world.configio import Config, load, packaged_config
 
 __all__ = [
     "METHODS",
@@ -168,15 +166,7 @@ class RobotConfig(Config):
 
 def default_config_path() -> Path:
     """The packaged ``robot.yaml``: this checkout's ``config/``, else an installed share/."""
-    here = Path(__file__).resolve().parent.parent / "config" / "robot.yaml"
-    candidates = [here, Path(sys.prefix) / "share" / "swarm_rl" / "config" / "robot.yaml"]
-    for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
-        if prefix:
-            candidates.append(Path(prefix) / "share" / "swarm_rl" / "config" / "robot.yaml")
-    for path in candidates:
-        if path.is_file():
-            return path
-    raise ConfigError("robot.yaml not found; looked in: " + ", ".join(map(str, candidates)))
+    return packaged_config("robot.yaml")
 
 
 def load_robot_config(path: str | Path | None = None) -> RobotConfig:

@@ -123,3 +123,19 @@ def test_command_line_flags_are_generated_from_the_fields() -> None:
 def test_from_mapping_names_its_source() -> None:
     with pytest.raises(ConfigError, match=r"^ros params: sensor.count: "):
         from_mapping(Sample, {"sensor": {"count": "x"}}, "ros params")
+
+
+def test_packaged_config_prefers_the_checkout_then_installed_prefixes(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from sim_world.configio import packaged_config
+
+    root = Path(__file__).resolve().parent.parent
+    assert packaged_config("world.yaml") == root / "config" / "world.yaml"
+    installed = tmp_path / "share" / "swarm_rl" / "config" / "only_installed.yaml"
+    installed.parent.mkdir(parents=True)
+    installed.write_text("{}\n")
+    monkeypatch.setenv("AMENT_PREFIX_PATH", str(tmp_path))
+    assert packaged_config("only_installed.yaml") == installed
+    with pytest.raises(ConfigError, match=r"nowhere\.yaml not found; looked in: "):
+        packaged_config("nowhere.yaml")

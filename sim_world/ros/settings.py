@@ -9,13 +9,12 @@ nodes. Like every other setting they are ROS parameters too
 from __future__ import annotations
 
 import os
-import sys
 from pathlib import Path
 from typing import Annotated, Literal
 
 from pydantic import Field
 
-from sim_world.configio import Config, ConfigError, load
+from sim_world.configio import Config, load, packaged_config
 
 Seconds = Annotated[float, Field(gt=0)]
 
@@ -63,13 +62,7 @@ class RosFile(Config):
 
 def default_config_path() -> Path:
     """``config/ros.yaml`` of this checkout, else of the installed share directory."""
-    candidates = [Path(__file__).resolve().parents[2] / "config" / "ros.yaml"]
-    prefixes = [sys.prefix, *os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep)]
-    candidates += [Path(p) / "share" / "swarm_rl" / "config" / "ros.yaml" for p in prefixes if p]
-    for path in candidates:
-        if path.is_file():
-            return path
-    raise ConfigError("ros.yaml not found; looked in: " + ", ".join(map(str, candidates)))
+    return packaged_config("ros.yaml")
 
 
 def load_ros_config(path: str | os.PathLike[str] | None = None) -> RosFile:
