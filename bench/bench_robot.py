@@ -15,9 +15,6 @@ Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 300
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -26,7 +23,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-import pymunk
+
+from machine_info import describe
 
 from sim_world import WorldBatch, load_world_config
 from sim_world.configio import with_overrides
@@ -35,23 +33,6 @@ from swarm_rl.robot import ArenaGeometry, RobotBatch
 
 ROBOTS = 36
 TWELVE_HOURS = 12 * 3600 * 10  # ticks at 10 Hz
-
-
-def machine() -> str:
-    """CPU model, cores, load and library versions."""
-    cpu = platform.processor() or "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
-    return (
-        f"machine: {cpu}, {os.cpu_count()} cores; python {platform.python_version()}, "
-        f"numpy {np.__version__}, pymunk {pymunk.version}\nload: {load}"
-    )
 
 
 def setup(method: str, arena: str, worlds: int, learning: bool = True):
@@ -117,8 +98,7 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--ticks", type=int, default=3000)
     parser.add_argument("--full-12h", action="store_true", help="run the 12 hours in full")
     opts = parser.parse_args(args)
-    print("command: " + " ".join([Path(sys.executable).name, *sys.argv]))
-    print(machine())
+    print(describe())
     robot_alone(opts.method, opts.arena, 1, opts.ticks)
     robot_alone(opts.method, opts.arena, opts.worlds, max(300, opts.ticks // opts.worlds))
     per_tick = world_and_robots(opts.method, opts.arena, 1, opts.ticks)

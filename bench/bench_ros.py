@@ -17,8 +17,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import re
 import subprocess
 import sys
@@ -29,26 +27,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from machine_info import describe, machine  # noqa: E402
+
 from launch_scripts import swarm  # noqa: E402
 from swarm_rl.ros import processes  # noqa: E402
 
 DT = 0.1
-
-
-def machine() -> dict[str, str]:
-    """CPU model, cores, versions and load of this machine."""
-    import numpy
-    import pymunk
-
-    cpu = re.search(r"model name\s*:\s*(.*)", Path("/proc/cpuinfo").read_text())
-    return {
-        "cpu": cpu.group(1) if cpu else platform.processor(),
-        "cores": str(os.cpu_count()),
-        "python": platform.python_version(),
-        "numpy": numpy.__version__,
-        "pymunk": pymunk.version,
-        "load": Path("/proc/loadavg").read_text().split(" ", 3)[:3].__str__(),
-    }
 
 
 def peak_rss_mb(pid: int) -> float:
@@ -115,8 +99,7 @@ def main() -> None:
                 ["unshare", "--net", "bash", "-c", "ip link set lo up && exec " + " ".join(inner)]
             )
         )
-    print("command:", " ".join([Path(sys.executable).name, *sys.argv]))
-    print("machine:", json.dumps(machine()))
+    print(describe())
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for robots in options.robots:

@@ -13,9 +13,6 @@ the median are printed, with the machine, the load and the command line.
 from __future__ import annotations
 
 import argparse
-import os
-import platform
-import shlex
 import statistics
 import subprocess
 import sys
@@ -23,9 +20,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pymunk
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout first
+
+from machine_info import describe
 
 from sim_world import Command, WorldBatch, load_world_config
 from sim_world.configio import with_overrides
@@ -34,23 +32,6 @@ from sim_world.placement import start_poses
 from sim_world.seeding import world_rng
 
 TARGETS = {(1, 36): 150_000, (20, 36): 350_000}  # robot-steps/s on the 2-core machine
-
-
-def machine() -> str:
-    """CPU model, cores, Python, numpy and pymunk versions, and the load now."""
-    model = "unknown CPU"
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    return (
-        f"{model}; {os.cpu_count()} cores; Python {platform.python_version()}; "
-        f"numpy {np.__version__}; pymunk {pymunk.version}; load average {load}"
-    )
 
 
 def run_case(config, robots: int, worlds: int, ticks: int, seed: int) -> tuple[float, float]:
@@ -90,8 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.substeps is not None:
         config = with_overrides(config, {"physics.substeps": args.substeps}, "--substeps")
     batched = with_overrides(config, {"physics.threads": args.threads}, "--threads")
-    print("command:", shlex.join([sys.executable, *sys.argv]))
-    print("machine:", machine())
+    print(describe())
     try:
         head = subprocess.run(["uptime"], capture_output=True, text=True, check=False)
         print("uptime:", head.stdout.strip())
