@@ -1,0 +1,154 @@
+"""The figures (PNG, matplotlib's Agg backend): the paper's comparisons per arena,
+the learning curves, and the memory table.
+
+Every figure is drawn from the results store and the experiment file alone;
+a robot count with no finished run is left out of its line, and a figure
+says in its title how many seeds its points average.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # no display; must precede pyplot
+import matplotlib.pyplot as plt
+
+from swarm_rl.experiments.analysis import (
+    all_lines,
+    label_of,
+    line_points,
+    mean_curve,
+)
+from swarm_rl.experiments.memory import memory_rows
+from swarm_rl.experiments.schema import Comparison, Experiment
+from swarm_rl.experiments.sweep import lines_of
+
+__all__ = ["ARENA_NAMES", "comparison_figure", "curves_figure", "memory_figure", "plot_all"]
+
+ARENA_NAMES = {
+    "arena1": "Arena 1 (base in the centre)",
+    "arena2": "Arena 2 (base in a corner)",
+    "arena3": "Arena 3 (two bases)",
+}
+DPI = 110
+
+
+def comparison_figure(
+    experiment: Experiment, comparison: Comparison, arena: str, rows: dict, path: Path
+) -> bool:
+    """Pucks delivered vs robots, one line per method; False if there was no data."""
+    lines = lines_of(experiment, comparison)
+    with_reward = len(comparison.rewards) > 1
+    with_actions = len(comparison.actions) > 1
+    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    seeds = set()
+    drawn = False
+    for index, line in enumerate(lines):
+        points = line_points(experiment, line, arena, rows)
+        if not points:
+            continue
+        drawn = True
+        seeds.update(p.n for p in points)
+        axes.errorbar(
+            [p.robots for p in points],
+            [p.mean for p in points],
+            yerr=[0.0 if math.isnan(p.se) else p.se for p in points],
+            marker="os^vDP*X"[index % 8],
+            capsize=3,
+            label=label_of(line, with_reward, with_actions),
+        )
+    if drawn:
+        axes.set_xlabel("Number of robots")
+        axes.set_ylabel(f"Pucks delivered in {experiment.protocol.evaluation_minutes:g} min")
+        axes.set_xticks(list(experiment.sweep.robots))
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=8)
+        shown = f"{min(seeds)}" if min(seeds) == max(seeds) else f"{min(seeds)}-{max(seeds)}"
+        axes.set_title(
+            f"{comparison.title or comparison.name}\n{ARENA_NAMES.get(arena, arena)}; "
+            f"mean ± SE over {shown} seeds; learning {experiment.protocol.learning_hours:g} h",
+            fontsize=9,
+        )
+        figure.tight_layout()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figure.savefig(path, dpi=DPI)
+    plt.close(figure)
+    return drawn
+
+
+def curves_figure(experiment: Experiment, arena: str, rows: dict, path: Path) -> bool:
+    """Learning curves of every learning line, one panel per robot count."""
+    lines = [line for line in all_lines(experiment) if line.learns]
+    counts = list(experiment.sweep.robots)
+    columns = min(3, len(counts))
+    rows_n = math.ceil(len(counts) / columns)
+    figure, grid = plt.subplots(
+        rows_n, columns, figsize=(4.2 * columns, 3.0 * rows_n), squeeze=False, sharex=True
+    )
+    window_h = experiment.protocol.curve_window_minutes / 60.0
+    drawn = False
+    for panel, robots in enumerate(counts):
+        axes = grid[panel // columns][panel % columns]
+        for line in lines:
+            mean, se, n = mean_curve(experiment, line, arena, robots, rows)
+            if n == 0:
+                continue
+            drawn = True
+            hours = [(i + 1) * window_h for i in range(mean.size)]
+            axes.plot(hours, mean, label=label_of(line, True, False))
+            axes.fill_between(hours, mean - se, mean + se, alpha=0.2)
+        axes.set_title(f"{robots} robots", fontsize=9)
+        axes.grid(alpha=0.3)
+    for panel in range(len(counts), rows_n * columns):
+        grid[panel // columns][panel % columns].axis("off")
+    if drawn:
+        grid[0][0].legend(fontsize=7)
+        figure.supxlabel("Simulated hours of learning")
+        figure.supylabel(f"Pucks per {experiment.protocol.curve_window_minutes:g} min")
+        figure.suptitle(f"Learning curves, {ARENA_NAMES.get(arena, arena)} (mean ± SE)")
+        figure.tight_layout()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figure.savefig(path, dpi=DPI)
+    plt.close(figure)
+    return drawn
+
+
+def memory_figure(experiment: Experiment, rows: dict, path: Path) -> bool:
+    """The memory table as an image: states and bytes per robot, and which robots fit."""
+    table = memory_rows(experiment, rows)
+    if not table:
+        return False
+    header = list(table[0].keys())
+    cells = [[str(row[key]) for key in header] for row in table]
+    figure, axes = plt.subplots(figsize=(11, 0.45 * (len(cells) + 2)))
+    axes.axis("off")
+    drawn = axes.table(cellText=cells, colLabels=header, loc="center", cellLoc="left")
+    drawn.auto_set_font_size(False)
+    drawn.set_fontsize(8)
+    drawn.auto_set_column_width(list(range(len(header))))
+    axes.set_title("Learner memory per robot")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(figure)
+    return True
+
+
+def plot_all(experiment: Experiment, rows: dict, out: Path) -> list[Path]:
+    """Every figure into directory `out`; returns the files written."""
+    written = []
+    for comparison in experiment.comparisons:
+        for arena in experiment.sweep.arenas:
+            path = out / f"{experiment.name}_{comparison.name}_{arena}.png"
+            if comparison_figure(experiment, comparison, arena, rows, path):
+                written.append(path)
+    for arena in experiment.sweep.arenas:
+        path = out / f"{experiment.name}_curves_{arena}.png"
+        if curves_figure(experiment, arena, rows, path):
+            written.append(path)
+    path = out / f"{experiment.name}_memory.png"
+    if memory_figure(experiment, rows, path):
+        written.append(path)
+    return written

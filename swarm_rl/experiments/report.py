@@ -1,0 +1,249 @@
+"""`docs/reproduction.md`, generated from a results directory: claim by claim.
+
+The report says what was run (and what was not), gives for each of the
+paper's seven claims the rule used, the numbers and the verdict, compares
+the council's sigma read in degrees and in steps, shows the learning curves'
+convergence and the memory table, and links the figures. Nothing in it is
+written by hand: regenerate it after extending the results.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+from swarm_rl.experiments.analysis import (
+    all_lines,
+    convergence_hours,
+    label_of,
+    line_points,
+    mean_curve,
+)
+from swarm_rl.experiments.claims import SAME, check_claims
+from swarm_rl.experiments.memory import ROBOT_RAM_BYTES, memory_rows
+from swarm_rl.experiments.schema import Experiment
+from swarm_rl.experiments.sweep import expand, lines_of
+
+__all__ = ["render_report"]
+
+
+def _table(header: list[str], body: list[list[str]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(row) + " |" for row in body]
+    return "\n".join(lines)
+
+
+def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]:
+    runs = expand(experiment)
+    done = [run for run in runs if run.run_id in rows]
+    learning = [run for run in done if run.learns]
+    steps = sum(run.robot_steps for run in done)
+    sweep, protocol = experiment.sweep, experiment.protocol
+    seeds = sweep.seeds.values()
+    out = [
+        "## What was run",
+        "",
+        f"- Experiment `{experiment.name}`: {experiment.description}".rstrip(),
+        f"- Arenas: {', '.join(sweep.arenas)}; robots: {', '.join(map(str, sweep.robots))}; "
+        f"seeds: {seeds[0]}..{seeds[-1]} ({len(seeds)}).",
+        f"- Protocol: {protocol.learning_hours:g} simulated hours of learning (learning methods "
+        f"only), then learning off and {protocol.evaluation_minutes:g} simulated minutes of "
+        "evaluation in the same world (no reset between the phases); the metric is the "
+        "pucks delivered during the evaluation.",
+        f"- Runs finished: {len(done)} of {len(runs)} ({len(learning)} with a learning phase), "
+        f"{steps / 1e9:.2f} billion robot-steps.",
+        f"- Made with `{command}`. Sweeps resume: the same command with more seeds "
+        "(e.g. `--sweep.seeds.count 20`) runs only the missing runs. The paper's full "
+        "protocol (12 h of learning, 20 seeds) runs on a Dask cluster with `python -m "
+        "swarm_rl.experiments run config/experiments/paper.yaml --out results/paper "
+        "--scheduler tcp://HOST:8786`; then `plots` and `report` regenerate the figures "
+        "and this file.",
+    ]
+    if experiment.world or experiment.robot:
+        out.append(
+            f"- Settings changed for every run: world {experiment.world or '{}'}, "
+            f"robot {experiment.robot or '{}'}."
+        )
+    if len(done) < len(runs):
+        out.append(
+            f"- **{len(runs) - len(done)} runs are missing**; their points are left "
+            'out, and a claim that needs them says "not run".'
+        )
+    return [*out, ""]
+
+
+def _claims(experiment: Experiment, rows: dict) -> list[str]:
+    results = check_claims(experiment, rows)
+    out = [
+        "## The seven claims",
+        "",
+        'Each claim of the paper (SPEC.md, "What the paper reports"; its plots carry no '
+        f'numbers) is turned into a rule on the means over seeds. "About the same" is '
+        f"within {SAME:.0%}. A verdict is *agrees* when the rule holds at every point it "
+        "covers, *partly* at half of them or more, *disagrees* otherwise. Means are given "
+        '± one standard error; "(within noise)" marks a difference under two standard '
+        "errors.",
+        "",
+        _table(
+            ["#", "claim", "verdict", "numbers"],
+            [[str(r.number), r.claim, f"**{r.verdict}**", r.summary] for r in results],
+        ),
+        "",
+    ]
+    for result in results:
+        out += [
+            f"### Claim {result.number}: {result.claim}",
+            "",
+            f"Rule: {result.rule} Verdict: **{result.verdict}** ({result.summary}).",
+            "",
+            result.table,
+            "",
+        ]
+    return out
+
+
+def _sigma(experiment: Experiment, rows: dict) -> list[str]:
+    out = ["## Council sigma: degrees vs steps", ""]
+    comparison = next((c for c in experiment.comparisons if len(c.variants) > 1), None)
+    if comparison is None:
+        return [*out, "Not part of this experiment.", ""]
+    lines = [line for line in lines_of(experiment, comparison) if line.learns]
+    body = []
+    for arena in experiment.sweep.arenas:
+        series = [
+            {p.robots: p for p in line_points(experiment, line, arena, rows)} for line in lines
+        ]
+        for n in experiment.sweep.robots:
+            cells = [series[i].get(n) for i in range(len(lines))]
+            if all(c is None for c in cells):
+                continue
+            body.append(
+                [arena, str(n)]
+                + [
+                    "–"
+                    if c is None
+                    else f"{c.mean:.1f}" + ("" if math.isnan(c.se) else f" ± {c.se:.1f}")
+                    for c in cells
+                ]
+            )
+    if not body:
+        return [*out, "No runs of this comparison have finished.", ""]
+    return [
+        *out,
+        "Algorithm 1 sets sigma = 2 with direction differences in degrees (the literal "
+        "reading, which gives the neighbouring directions almost no weight); the text "
+        "says neighbours get a lower Gaussian weight, which sigma = 2 in 45-degree steps "
+        "gives. Pucks delivered in the evaluation:",
+        "",
+        _table(["arena", "robots"] + [label_of(line) for line in lines], body),
+        "",
+    ]
+
+
+def _curve_cell(mean, window_h: float) -> str:
+    if mean.size == 0:
+        return "–"
+    # Fewer than 8 windows are too few to place a plateau; show the trend only.
+    hours = convergence_hours(mean, window_h) if mean.size >= 8 else math.nan
+    quarter = max(2, mean.size // 4) if mean.size >= 4 else 1
+    trend = f"{mean[:quarter].mean():.0f} → {mean[-quarter:].mean():.0f}"
+    if math.isnan(hours):
+        return trend
+    return ("not yet" if math.isinf(hours) else f"{hours:.1f} h") + f" ({trend})"
+
+
+def _curves(experiment: Experiment, rows: dict, figures: str, heading: str) -> list[str]:
+    window_h = experiment.protocol.curve_window_minutes / 60.0
+    body = []
+    for line in (line for line in all_lines(experiment) if line.learns):
+        for arena in experiment.sweep.arenas:
+            cells = [
+                _curve_cell(mean_curve(experiment, line, arena, n, rows)[0], window_h)
+                for n in experiment.sweep.robots
+            ]
+            if any(c != "–" for c in cells):
+                body.append([label_of(line, True, False), arena, *cells])
+    seeds = experiment.sweep.seeds.values()
+    out = [
+        heading,
+        "",
+        f"{experiment.description} Pucks delivered per "
+        f"{experiment.protocol.curve_window_minutes:g} simulated minutes through "
+        f"{experiment.protocol.learning_hours:g} simulated hours of learning, mean over "
+        f"seeds {seeds[0]}..{seeds[-1]}. Each cell: the mean pucks per window in the first "
+        "and the last quarter of the learning phase (at least two windows each), and, for "
+        "curves of 8 windows or more, the simulated hours after which the curve stays "
+        "within 10 % of its plateau (the mean of its last quarter; three-window running "
+        'mean; "not yet": still moving at the end).',
+        "",
+    ]
+    if body:
+        header = ["method", "arena"] + [f"{n} robots" for n in experiment.sweep.robots]
+        out += [_table(header, body), ""]
+    for arena in experiment.sweep.arenas:
+        out.append(f"![learning curves {arena}]({figures}/{experiment.name}_curves_{arena}.png)")
+    return [*out, ""]
+
+
+def _memory(experiment: Experiment, rows: dict, figures: str) -> list[str]:
+    table = memory_rows(experiment, rows)
+    ram = ", ".join(f"{name} {size / 1024:g} KB" for name, size in ROBOT_RAM_BYTES.items())
+    out = [
+        "## Memory",
+        "",
+        "Learner state per robot (the robot core's accounting, `python -m "
+        "swarm_rl.memory`: float64 values and int64 counts here; compact: 4-byte values, "
+        "2-byte counts), the bytes measured on the learners of this sweep's runs, and the "
+        f"robots of the paper's Table 1 whose RAM holds the compact layout ({ram}).",
+        "",
+    ]
+    if table:
+        header = list(table[0])
+        out += [_table(header, [[row[k] for k in header] for row in table]), ""]
+    return out
+
+
+def _figures(experiment: Experiment, figures: str) -> list[str]:
+    out = ["## Figures", ""]
+    for comparison in experiment.comparisons:
+        out.append(f"### {comparison.title or comparison.name}")
+        out.append("")
+        for arena in experiment.sweep.arenas:
+            name = f"{experiment.name}_{comparison.name}_{arena}.png"
+            out.append(f"![{comparison.name} {arena}]({figures}/{name})")
+        out.append("")
+    return out
+
+
+def render_report(
+    experiment: Experiment,
+    rows: dict,
+    figures_dir: Path,
+    report_path: Path,
+    command: str,
+    probes: Sequence[tuple[Experiment, dict]] = (),
+) -> str:
+    """The report's markdown; figure links are relative to `report_path`'s directory.
+
+    `probes` are other experiments (with their rows) whose learning curves are
+    shown too, e.g. the longer learning phases that chose this one's.
+    """
+    figures = os.path.relpath(figures_dir, report_path.parent)
+    parts = [
+        "# Reproduction of the paper's claims",
+        "",
+        "Generated by `python -m swarm_rl.experiments report` from the results store; do "
+        "not edit by hand.",
+        "",
+    ]
+    parts += _what_was_run(experiment, rows, command)
+    parts += _claims(experiment, rows)
+    parts += _sigma(experiment, rows)
+    parts += _curves(experiment, rows, figures, "## Learning curves")
+    for probe, probe_rows in probes:
+        parts += _curves(probe, probe_rows, figures, f"## Learning-curve probe `{probe.name}`")
+    parts += _memory(experiment, rows, figures)
+    parts += _figures(experiment, figures)
+    return "\n".join(parts).rstrip() + "\n"

@@ -1,0 +1,96 @@
+"""A sweep from an experiment file to a results directory, resumable at any point."""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from tqdm import tqdm
+
+from swarm_rl.experiments.execute import run_dask, run_local
+from swarm_rl.experiments.schema import Experiment
+from swarm_rl.experiments.store import ResultStore
+from swarm_rl.experiments.sweep import expand, make_tasks
+
+__all__ = ["SweepSummary", "run_sweep"]
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """What one call of `run_sweep` did."""
+
+    runs: int
+    """Runs in the experiment."""
+    skipped: int
+    """Runs already in the results store, not run again."""
+    ran: int
+    """Runs simulated by this call."""
+    robot_steps: int
+    """Robot-steps simulated by this call."""
+    wall_seconds: float
+    """Wall time of this call."""
+
+
+def run_sweep(
+    experiment: Experiment,
+    out: str | os.PathLike[str],
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    show_progress: bool = True,
+) -> SweepSummary:
+    """Run every run of `experiment` that is not yet in the store at `out`.
+
+    Runs go to a process pool of `workers` processes (default: one per core),
+    or to the Dask scheduler at address `scheduler`. Each finished task is
+    appended to the store at once; at the end the store is compacted.
+    """
+    from swarm_rl.experiments.protocol import run_task  # needs the cores
+
+    store = ResultStore(out)
+    store.root.mkdir(parents=True, exist_ok=True)
+    _write_experiment(experiment, store.root)
+    runs = expand(experiment)
+    done = store.finished()
+    pending = [run for run in runs if run.run_id not in done]
+    tasks = make_tasks(pending, experiment.execution.rows_per_batch)
+    total = sum(task.robot_steps for task in tasks)
+    started = time.perf_counter()
+    bar = tqdm(
+        total=total,
+        unit="robot-step",
+        unit_scale=True,
+        disable=not show_progress,
+        desc=f"{experiment.name}: {len(pending)} runs ({len(runs) - len(pending)} done before)",
+        smoothing=0.05,
+    )
+    with bar:
+        if scheduler:
+            finished = run_dask(run_task, tasks, scheduler, bar.update)
+        else:
+            count = workers if workers is not None else (os.cpu_count() or 1)
+            finished = run_local(run_task, tasks, count, bar.update)
+        for task, rows in finished:
+            store.append(rows, task.task_id)
+    store.compact()
+    return SweepSummary(
+        runs=len(runs),
+        skipped=len(runs) - len(pending),
+        ran=len(pending),
+        robot_steps=total,
+        wall_seconds=time.perf_counter() - started,
+    )
+
+
+def _write_experiment(experiment: Experiment, root: Path) -> None:
+    # The experiment as run, next to its results, so plots and the report can be
+    # regenerated from the directory alone.
+    path = root / "experiment.json"
+    text = json.dumps(experiment.model_dump(mode="json"), indent=2, sort_keys=True) + "\n"
+    if not path.exists() or path.read_text() != text:
+        temporary = root / ".experiment.json.tmp"
+        temporary.write_text(text)
+        os.replace(temporary, path)

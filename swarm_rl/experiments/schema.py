@@ -1,0 +1,190 @@
+"""The experiment file: a typed, frozen description of a sweep, loaded from YAML.
+
+An experiment names the arenas, robot counts and seeds to sweep, the paper's
+protocol (learning phase, evaluation phase, learning-curve window) and a list
+of *comparisons*. Each comparison is one kind of figure of the paper (e.g.
+"modular vs the baselines") and expands to methods x rewards x action spaces.
+A run that appears in several comparisons (modular with the delta reward is in
+all of them) is run once.
+
+Loading goes through `sim_world.configio`, so an unknown key, a wrong type or
+an out-of-range value is a `ConfigError` naming the file and the dotted key.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from sim_world.configio import Config, ConfigError, load
+
+__all__ = [
+    "ACTIONS",
+    "LEARNING_METHODS",
+    "METHODS",
+    "REWARDS",
+    "Comparison",
+    "Execution",
+    "Experiment",
+    "Protocol",
+    "Seeds",
+    "Sweep",
+    "Variant",
+    "load_experiment",
+]
+
+Method = Literal[
+    "random", "dynamic_window", "modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"
+]
+Reward = Literal["delta", "omega", "ei"]
+Actions = Literal["vectorial", "algorithmic"]
+Arena = Literal["arena1", "arena2", "arena3"]
+Scalar = bool | int | float | str
+
+METHODS: tuple[str, ...] = Method.__args__
+REWARDS: tuple[str, ...] = Reward.__args__
+ACTIONS: tuple[str, ...] = Actions.__args__
+LEARNING_METHODS = frozenset({"modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"})
+"""Methods with a learning phase; the others run the evaluation phase only."""
+
+
+class Seeds(Config):
+    """The root seeds of a sweep: `first`, `first + 1`, ..., `first + count - 1`."""
+
+    first: int = Field(0, ge=0)
+    """The first root seed."""
+    count: int = Field(20, ge=1)
+    """How many consecutive seeds (the paper: 20)."""
+
+    def values(self) -> tuple[int, ...]:
+        """The seeds, in order."""
+        return tuple(range(self.first, self.first + self.count))
+
+
+class Sweep(Config):
+    """The axes shared by every comparison: arenas x robot counts x seeds."""
+
+    arenas: tuple[Arena, ...] = ("arena1", "arena2", "arena3")
+    """Arenas to run (the paper: all three)."""
+    robots: tuple[int, ...] = (4, 8, 12, 16, 20, 24, 28, 32, 36)
+    """Numbers of robots (the paper: 4 to 36 in steps of 4)."""
+    seeds: Seeds = Seeds()
+    """Root seeds; each seed places the pucks and the robots."""
+
+    @field_validator("arenas", "robots")
+    @classmethod
+    def _distinct(cls, value: tuple) -> tuple:
+        if not value:
+            raise ValueError("must not be empty")
+        if len(set(value)) != len(value):
+            raise ValueError(f"has repeated entries: {list(value)}")
+        return value
+
+    @field_validator("robots")
+    @classmethod
+    def _positive(cls, value: tuple[int, ...]) -> tuple[int, ...]:
+        bad = [n for n in value if n < 1]
+        if bad:
+            raise ValueError(f"robot counts must be at least 1, got {bad}")
+        return value
+
+
+class Protocol(Config):
+    """The paper's protocol (Section 5): learn, then stop learning and evaluate."""
+
+    learning_hours: float = Field(12.0, ge=0.0)
+    """Simulated hours of the learning phase (learning methods only; the paper: 12)."""
+    evaluation_minutes: float = Field(20.0, gt=0.0)
+    """Simulated minutes of the evaluation phase, learning off (the paper: 20)."""
+    curve_window_minutes: float = Field(20.0, gt=0.0)
+    """Width of a learning-curve window in simulated minutes (pucks per window)."""
+
+
+class Execution(Config):
+    """How runs are grouped into work items; does not change any result."""
+
+    rows_per_batch: int = Field(360, ge=1)
+    """Robots per work item: runs that differ only in their seed are stacked into one
+    WorldBatch of about this many robots in all (at least one world). A work item
+    is the unit of parallelism and of resumption; bigger batches run faster per
+    robot-step, smaller ones lose less work when a sweep is killed."""
+
+
+class Variant(Config):
+    """A robot-configuration variant of the learning methods within a comparison."""
+
+    label: str = ""
+    """Added to the line label, e.g. "sigma in steps" (empty: no suffix)."""
+    robot: dict[str, Scalar] = Field(default_factory=dict)
+    """Dotted robot-configuration keys set for this variant, e.g.
+    ``council.sigma_unit: step``; applied over the experiment's `robot`."""
+
+
+class Comparison(Config):
+    """One kind of figure: every method x reward x action space listed here."""
+
+    name: str = Field(pattern=r"^[a-z][a-z0-9_]*$")
+    """Identifier, used in figure file names (lower case, digits, underscores)."""
+    title: str = ""
+    """Human-readable title for the figures."""
+    methods: tuple[Method, ...]
+    """Collision-avoidance methods."""
+    rewards: tuple[Reward, ...] = ("delta",)
+    """Rewards of the learning methods (ignored by the non-learning ones)."""
+    actions: tuple[Actions, ...] = ("vectorial",)
+    """Action spaces of the learning methods (ignored by the non-learning ones)."""
+    variants: tuple[Variant, ...] = (Variant(),)
+    """Robot-configuration variants of the learning methods, one line each (e.g. the
+    council's sigma in degrees and in steps)."""
+
+    @field_validator("methods", "rewards", "actions", "variants")
+    @classmethod
+    def _nonempty(cls, value: tuple) -> tuple:
+        if not value:
+            raise ValueError("must not be empty")
+        return value
+
+
+class Experiment(Config):
+    """A whole experiment file."""
+
+    name: str = Field(pattern=r"^[a-z][a-z0-9_]*$")
+    """Identifier of the experiment (lower case, digits, underscores)."""
+    description: str = ""
+    """What this experiment is for."""
+    sweep: Sweep = Sweep()
+    """Arenas, robot counts and seeds."""
+    protocol: Protocol = Protocol()
+    """Learning and evaluation phases."""
+    execution: Execution = Execution()
+    """Batching of runs into work items."""
+    world: dict[str, Scalar] = Field(default_factory=dict)
+    """Dotted world-configuration keys set for every run (e.g. ``pucks: 20``)."""
+    robot: dict[str, Scalar] = Field(default_factory=dict)
+    """Dotted robot-configuration keys set for every run."""
+    comparisons: tuple[Comparison, ...]
+    """The figures to produce; their runs are the sweep."""
+
+    @model_validator(mode="after")
+    def _unique_names(self) -> Experiment:
+        names = [c.name for c in self.comparisons]
+        if not names:
+            raise ValueError("comparisons: at least one comparison is needed")
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise ValueError(f"comparisons: repeated names {repeated}")
+        return self
+
+
+def load_experiment(path: str | Path) -> Experiment:
+    """Load and validate an experiment file; errors name the file and the key."""
+    experiment = load(Experiment, path)
+    for index, comparison in enumerate(experiment.comparisons):
+        if "modular" in comparison.methods and "algorithmic" in comparison.actions:
+            raise ConfigError(
+                f"{path}: comparisons.{index}.actions: the modular method needs vectorial "
+                "actions (the council fuses headings; algorithms cannot be fused)"
+            )
+    return experiment

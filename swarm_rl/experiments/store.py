@@ -1,0 +1,133 @@
+"""The results store: one row per finished run, in Parquet, safe to interrupt.
+
+Layout of a results directory::
+
+    results.parquet      the compacted results (one row per run)
+    parts/<task>.parquet one file per finished work item, written atomically
+                         (to a temporary name, then renamed), so a sweep killed
+                         at any moment leaves only whole files behind
+
+Reading takes the union of both, one row per run id. `compact` folds the
+parts into results.parquet (sorted by run id, so the file is reproducible)
+and removes them.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+__all__ = ["SCHEMA", "ResultStore"]
+
+SCHEMA = pa.schema(
+    [
+        ("run_id", pa.string()),
+        ("arena", pa.string()),
+        ("robots", pa.int32()),
+        ("method", pa.string()),
+        ("reward", pa.string()),
+        ("actions", pa.string()),
+        ("seed", pa.int64()),
+        ("learning_hours", pa.float64()),
+        ("evaluation_minutes", pa.float64()),
+        ("curve_window_minutes", pa.float64()),
+        ("world", pa.string()),
+        ("robot", pa.string()),
+        ("pucks", pa.int64()),
+        ("pucks_learning", pa.int64()),
+        ("stages", pa.int64()),
+        ("mean_c_s", pa.float64()),
+        ("mean_p_s", pa.float64()),
+        ("learning_stages", pa.int64()),
+        ("learner_states", pa.int64()),
+        ("learner_bytes", pa.int64()),
+        ("curve", pa.list_(pa.int32())),
+        ("wall_seconds", pa.float64()),
+    ]
+)
+"""Columns of a results row.
+
+pucks: delivered during the evaluation phase (the paper's metric).
+pucks_learning: delivered during the learning phase.
+stages, mean_c_s, mean_p_s: collision stages begun in the evaluation phase
+(all robots), their mean collision time C and productive time P in seconds
+(NaN when no stage completed). learning_stages: stages in the learning phase.
+learner_states / learner_bytes: stored states and bytes of learner state per
+robot. curve: pucks delivered per learning-curve window of the learning phase
+(whole windows only; empty for non-learning methods). wall_seconds: the batch's wall time divided
+by its runs (the only column that differs between identical runs).
+"""
+
+RESULT_COLUMNS = tuple(name for name in SCHEMA.names if name != "wall_seconds")
+"""Columns that are a deterministic function of the run's settings."""
+
+
+class ResultStore:
+    """The results of one sweep, in directory `root`."""
+
+    def __init__(self, root: str | os.PathLike[str]) -> None:
+        self.root = Path(root)
+        self.parts = self.root / "parts"
+        self.main = self.root / "results.parquet"
+
+    def append(self, rows: Sequence[dict], name: str) -> Path:
+        """Write `rows` (dicts with every SCHEMA column) as part `name`, atomically."""
+        missing = [i for i, row in enumerate(rows) if not row.get("run_id")]
+        if missing or not rows:
+            raise ValueError(f"part {name}: rows {missing or 'none'} have no run_id")
+        self.parts.mkdir(parents=True, exist_ok=True)
+        table = pa.Table.from_pylist(list(rows), schema=SCHEMA)
+        final = self.parts / f"{name}.parquet"
+        temporary = self.parts / f".{name}.parquet.tmp"
+        pq.write_table(table, temporary)
+        os.replace(temporary, final)
+        return final
+
+    def _files(self) -> list[Path]:
+        files = [self.main] if self.main.exists() else []
+        if self.parts.exists():
+            files += sorted(self.parts.glob("*.parquet"))
+        return files
+
+    def table(self) -> pa.Table:
+        """Every finished run, one row per run id, sorted by run id."""
+        tables = [pq.read_table(path, schema=SCHEMA) for path in self._files()]
+        if not tables:
+            return SCHEMA.empty_table()
+        table = pa.concat_tables(tables)
+        # A run finished twice (two sweeps into one directory) is kept once: the
+        # rows are equal except for the wall time.
+        ids = table.column("run_id").to_pylist()
+        first: dict[str, int] = {}
+        for index, run_id in enumerate(ids):
+            first.setdefault(run_id, index)
+        order = sorted(first.values(), key=lambda i: ids[i])
+        return table.take(pa.array(order, pa.int64()))
+
+    def finished(self) -> set[str]:
+        """Ids of the finished runs."""
+        ids: set[str] = set()
+        for path in self._files():
+            ids.update(pq.read_table(path, columns=["run_id"]).column(0).to_pylist())
+        return ids
+
+    def rows(self) -> list[dict]:
+        """Every finished run as a dict per row."""
+        return self.table().to_pylist()
+
+    def compact(self) -> int:
+        """Fold the parts into results.parquet; returns the number of rows."""
+        table = self.table()
+        if table.num_rows == 0:
+            return 0
+        self.root.mkdir(parents=True, exist_ok=True)
+        temporary = self.root / ".results.parquet.tmp"
+        pq.write_table(table, temporary)
+        os.replace(temporary, self.main)
+        for path in sorted(self.parts.glob("*.parquet")) if self.parts.exists() else ():
+            path.unlink()
+        return table.num_rows

@@ -1,0 +1,230 @@
+"""Expanding an experiment into runs, and grouping runs into batched work items.
+
+A *run* is one world with one swarm and one seed, through the whole protocol.
+Its identity (`RunSpec`) is every setting that can change its result; its id
+is a hash of those settings, so it does not depend on the order of the
+experiment file, on other runs, or on how runs are batched. That is what lets
+an interrupted sweep skip exactly the runs it finished.
+
+A *task* is a batch of runs that share an arena, a robot count and the phase
+lengths, so they can be stacked into one `WorldBatch`; the runs of one method
+(and reward and variant) among them share one batch of robots.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterable
+from dataclasses import asdict, dataclass
+
+from swarm_rl.experiments.schema import LEARNING_METHODS, Comparison, Experiment
+
+__all__ = ["Line", "RunSpec", "Task", "expand", "lines_of", "make_tasks", "runs_of_line"]
+
+DEFAULT_DT = 0.1
+"""The world's control period unless an experiment overrides ``dt``, s."""
+NOT_APPLICABLE = "none"
+"""Reward / action space recorded for methods that do not learn."""
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """Every setting of one run. Frozen and hashable; `run_id` is stable."""
+
+    arena: str
+    robots: int
+    method: str
+    reward: str
+    actions: str
+    seed: int
+    learning_hours: float
+    """0 for non-learning methods."""
+    evaluation_minutes: float
+    curve_window_minutes: float
+    world: tuple[tuple[str, object], ...] = ()
+    """Sorted (dotted key, value) pairs set in the world configuration."""
+    robot: tuple[tuple[str, object], ...] = ()
+    """Sorted (dotted key, value) pairs set in the robot configuration."""
+
+    @property
+    def learns(self) -> bool:
+        """Whether this run has a learning phase."""
+        return self.method in LEARNING_METHODS
+
+    @property
+    def run_id(self) -> str:
+        """A 16-hex-digit hash of every setting: equal settings, equal id."""
+        text = json.dumps(asdict(self), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @property
+    def batch_key(self) -> tuple:
+        """What runs sharing one WorldBatch must have in common: arena, robot count,
+        world settings and phase lengths (methods and seeds may differ)."""
+        ticks = (self.learning_ticks, self.evaluation_ticks, self.window_ticks)
+        return (self.arena, self.robots, self.world, *ticks)
+
+    @property
+    def robot_key(self) -> tuple:
+        """What runs sharing one RobotBatch must have in common (besides `batch_key`)."""
+        return (self.method, self.reward, self.actions, self.robot)
+
+    @property
+    def dt(self) -> float:
+        """Control period, s: the world override ``dt`` if set, else 0.1 (10 Hz).
+
+        The protocol checks it against the world configuration it loads.
+        """
+        return float(dict(self.world).get("dt", DEFAULT_DT))
+
+    @property
+    def learning_ticks(self) -> int:
+        """Ticks of the learning phase (0 for non-learning methods)."""
+        return round(self.learning_hours * 3600.0 / self.dt) if self.learns else 0
+
+    @property
+    def evaluation_ticks(self) -> int:
+        """Ticks of the evaluation phase."""
+        return round(self.evaluation_minutes * 60.0 / self.dt)
+
+    @property
+    def window_ticks(self) -> int:
+        """Ticks of one learning-curve window."""
+        return max(1, round(self.curve_window_minutes * 60.0 / self.dt))
+
+    @property
+    def robot_steps(self) -> int:
+        """Robot-steps of the whole run (robots x ticks), the unit of cost."""
+        return self.robots * (self.learning_ticks + self.evaluation_ticks)
+
+    def settings(self) -> dict[str, object]:
+        """The settings as one flat row with the run id (overrides as JSON text)."""
+        row = {"run_id": self.run_id, **asdict(self)}
+        row["world"] = json.dumps(dict(self.world), sort_keys=True)
+        row["robot"] = json.dumps(dict(self.robot), sort_keys=True)
+        return row
+
+
+@dataclass(frozen=True)
+class Task:
+    """A batch of runs with one `batch_key` (one WorldBatch); one unit of work."""
+
+    runs: tuple[RunSpec, ...]
+
+    @property
+    def task_id(self) -> str:
+        """Stable id: the hash of the run ids in the batch."""
+        text = ",".join(run.run_id for run in self.runs)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @property
+    def robot_steps(self) -> int:
+        """Robot-steps of every run in the batch."""
+        return sum(run.robot_steps for run in self.runs)
+
+
+@dataclass(frozen=True)
+class Line:
+    """One line of a comparison's figure: a method with its reward, actions, variant."""
+
+    comparison: str
+    method: str
+    reward: str
+    actions: str
+    variant: str
+    """The variant's label ("" for none)."""
+    robot: tuple[tuple[str, object], ...]
+    """Robot-configuration overrides of this line (empty for non-learning methods)."""
+
+    @property
+    def learns(self) -> bool:
+        """Whether the line's method has a learning phase."""
+        return self.method in LEARNING_METHODS
+
+
+def _pairs(*mappings: dict[str, object]) -> tuple[tuple[str, object], ...]:
+    merged: dict[str, object] = {}
+    for mapping in mappings:
+        merged.update(mapping)
+    return tuple(sorted(merged.items()))
+
+
+def lines_of(experiment: Experiment, comparison: Comparison) -> list[Line]:
+    """The distinct lines of `comparison`: methods x rewards x actions x variants.
+
+    Non-learning methods ignore the reward, the action space and the variants:
+    they give one line each, recorded with reward and actions "none".
+    `r_learning_algorithmic` always uses algorithmic actions.
+    """
+    seen: dict[Line, None] = {}
+    for method in comparison.methods:
+        if method not in LEARNING_METHODS:
+            seen[Line(comparison.name, method, NOT_APPLICABLE, NOT_APPLICABLE, "", ())] = None
+            continue
+        for reward in comparison.rewards:
+            for actions in comparison.actions:
+                if method == "r_learning_algorithmic":
+                    actions = "algorithmic"
+                for variant in comparison.variants:
+                    robot = _pairs(experiment.robot, variant.robot)
+                    line = Line(comparison.name, method, reward, actions, variant.label, robot)
+                    seen[line] = None
+    return list(seen)
+
+
+def runs_of_line(experiment: Experiment, line: Line, arena: str, robots: int) -> list[RunSpec]:
+    """The runs (one per seed) of `line` in `arena` with `robots` robots."""
+    protocol = experiment.protocol
+    return [
+        RunSpec(
+            arena=arena,
+            robots=robots,
+            method=line.method,
+            reward=line.reward,
+            actions=line.actions,
+            seed=seed,
+            learning_hours=protocol.learning_hours if line.learns else 0.0,
+            evaluation_minutes=protocol.evaluation_minutes,
+            curve_window_minutes=protocol.curve_window_minutes,
+            world=_pairs(experiment.world),
+            robot=line.robot,
+        )
+        for seed in experiment.sweep.seeds.values()
+    ]
+
+
+def expand(experiment: Experiment) -> list[RunSpec]:
+    """Every distinct run of the experiment, each once, in a stable order."""
+    unique: dict[str, RunSpec] = {}
+    for comparison in experiment.comparisons:
+        for line in lines_of(experiment, comparison):
+            for arena in experiment.sweep.arenas:
+                for robots in experiment.sweep.robots:
+                    for run in runs_of_line(experiment, line, arena, robots):
+                        unique.setdefault(run.run_id, run)
+    return list(unique.values())
+
+
+def make_tasks(runs: Iterable[RunSpec], rows_per_batch: int) -> list[Task]:
+    """Batch runs into tasks of about `rows_per_batch` robots each.
+
+    Runs with equal `batch_key` can share a WorldBatch; sorted by method and
+    seed, each such group is cut into the fewest contiguous tasks of at most
+    max(1, rows_per_batch // robots) worlds, as even as possible. Tasks are
+    ordered most expensive first, so that the long ones start early and the
+    pool does not end waiting on one straggler.
+    """
+    groups: dict[tuple, list[RunSpec]] = {}
+    for run in runs:
+        groups.setdefault(run.batch_key, []).append(run)
+    tasks = []
+    for members in groups.values():
+        members.sort(key=lambda r: (json.dumps(r.robot_key), r.seed))
+        most = max(1, rows_per_batch // members[0].robots)
+        count = -(-len(members) // most)
+        for part in range(count):
+            start, stop = len(members) * part // count, len(members) * (part + 1) // count
+            tasks.append(Task(tuple(members[start:stop])))
+    tasks.sort(key=lambda t: (-t.robot_steps, t.task_id))
+    return tasks

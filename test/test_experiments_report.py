@@ -1,0 +1,109 @@
+"""The claim checks, report and figures on synthetic result rows with known answers.
+
+The rows are made up here (not simulated) so that each claim's verdict is
+known in advance: first data shaped like the paper's description (every claim
+agrees), then data that contradicts single claims.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from sim_world.configio import with_overrides
+from swarm_rl.experiments.analysis import index_rows
+from swarm_rl.experiments.claims import check_claims
+from swarm_rl.experiments.plots import plot_all
+from swarm_rl.experiments.report import render_report
+from swarm_rl.experiments.schema import load_experiment
+from swarm_rl.experiments.sweep import RunSpec, expand
+
+PAPER = Path(__file__).resolve().parent.parent / "config" / "experiments" / "paper.yaml"
+BASE = {"arena1": 100.0, "arena2": 50.0, "arena3": 130.0}
+
+
+def paper_like(run: RunSpec) -> float:
+    """Mean pucks of a run in a world that behaves as the paper says."""
+    factor = {"random": 0.95, "dynamic_window": 1.0, "modular": 1.0, "q_learning_ct": 1.0}
+    value = factor.get(run.method, 1.0)
+    if run.arena == "arena3":
+        value = {"random": 0.9, "dynamic_window": 1.1}.get(run.method, value)
+    if run.method in ("r_learning", "r_learning_algorithmic") and run.robots >= 28:
+        value = 1.2
+    if run.method == "r_learning" and run.reward == "omega":
+        value *= 0.5
+    if run.method == "r_learning_algorithmic":
+        value *= 0.8
+    return BASE[run.arena] * value
+
+
+def make_rows(experiment, mean=paper_like) -> dict:
+    rows = []
+    for run in expand(experiment):
+        row = run.settings()
+        curve = [min(10, 2 * (i + 1)) for i in range(36)] if run.learns else []
+        row.update(
+            pucks=round(mean(run)) + (run.seed % 3) - 1, pucks_learning=sum(curve),
+            stages=10, mean_c_s=1.0, mean_p_s=5.0, learning_stages=100,
+            learner_states={"modular": 16}.get(run.method, 256) if run.learns else 0,
+            learner_bytes={"modular": 2064}.get(run.method, 16392) if run.learns else 0,
+            curve=curve, wall_seconds=0.0,
+        )  # fmt: skip
+        rows.append(row)
+    return index_rows(rows)
+
+
+@pytest.fixture(scope="module")
+def experiment():
+    return with_overrides(load_experiment(PAPER), {"sweep.seeds.count": 3})
+
+
+def test_paper_like_data_agrees_with_every_claim(experiment) -> None:
+    verdicts = [c.verdict for c in check_claims(experiment, make_rows(experiment))]
+    assert verdicts == ["agrees"] * 7
+
+
+def test_contradicting_data_is_reported(experiment) -> None:
+    def contrary(run: RunSpec) -> float:
+        value = paper_like(run)
+        if run.method == "r_learning" and run.reward == "delta" and run.robots >= 28:
+            value *= 0.7  # R-learning behind at high density: claim 2 fails
+        if run.method == "r_learning_algorithmic":
+            value *= 2.0  # algorithmic ahead: claim 7 fails
+        if run.method == "modular" and run.reward == "omega":
+            value *= 0.5  # modular falls with omega too: claim 6 only partly
+        return value
+
+    results = check_claims(experiment, make_rows(experiment, contrary))
+    verdicts = {c.number: c.verdict for c in results}
+    assert verdicts[2] == "disagrees" and verdicts[7] == "disagrees"
+    assert verdicts[6] == "partly"
+    assert verdicts[1] == verdicts[3] == verdicts[4] == "agrees"
+
+
+def test_missing_runs_are_not_run(experiment) -> None:
+    rows = {k: v for k, v in make_rows(experiment).items() if v["arena"] != "arena2"}
+    verdicts = {c.number: c.verdict for c in check_claims(experiment, rows)}
+    assert verdicts[4] == "not run"
+    assert verdicts[1] == "agrees"
+
+
+def test_report_and_figures(experiment, tmp_path: Path) -> None:
+    rows = make_rows(experiment)
+    written = plot_all(experiment, rows, tmp_path / "img")
+    # 4 comparisons x 3 arenas, 3 learning-curve figures, the memory table.
+    assert len(written) == 12 + 3 + 1
+    assert all(path.stat().st_size > 10_000 for path in written)
+    text = render_report(experiment, rows, tmp_path / "img", tmp_path / "r.md", "cmd")
+    assert text.count("**agrees**") >= 7
+    assert "Runs finished: 729 of 729" in text
+    assert "| Modular (sigma in degrees) | Modular (sigma in steps) |" in text.replace(
+        "arena | robots | ", ""
+    )
+    # Curves go 2, 4, 6, 8, 10, 10, ...: the 3-window mean stays >= 9 from
+    # windows 4-6 (8, 10, 10) on, so converged after 6 windows of 20 min; the first
+    # quarter (9 windows) averages 7.8.
+    assert "| Modular (Δ reward) | arena1 | 2.0 h (8 → 10) |" in text
+    assert "| Modular | binary | 16 | 2,064 | 2,064 |" in text and "Krembot" in text
+    assert "43,046,721" in text

@@ -1,0 +1,130 @@
+"""The experiment file: strict loading, errors naming the key; the sweep's expansion."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from sim_world.configio import ConfigError, with_overrides
+from swarm_rl.experiments.schema import load_experiment
+from swarm_rl.experiments.sweep import expand, lines_of, make_tasks
+
+ROOT = Path(__file__).resolve().parent.parent
+PAPER = ROOT / "config" / "experiments" / "paper.yaml"
+QUICK = ROOT / "config" / "experiments" / "quick.yaml"
+
+GOOD = """
+name: tiny
+sweep: {arenas: [arena1], robots: [4], seeds: {first: 0, count: 2}}
+protocol: {learning_hours: 0.01, evaluation_minutes: 1.0, curve_window_minutes: 0.2}
+comparisons:
+  - {name: methods, methods: [modular, random]}
+"""
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "experiment.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("text", "key"),
+    [
+        (GOOD.replace("count: 2", "cuont: 2"), "sweep.seeds.cuont"),
+        (GOOD.replace("count: 2", "count: 0"), "sweep.seeds.count"),
+        (GOOD.replace("count: 2", 'count: "2"'), "sweep.seeds.count"),
+        (GOOD.replace("learning_hours: 0.01", "learning_hours: -1"), "protocol.learning_hours"),
+        (GOOD.replace("robots: [4]", "robots: [4, 4]"), "sweep.robots"),
+        (GOOD.replace("arenas: [arena1]", "arenas: [arena9]"), "sweep.arenas.0"),
+        (GOOD.replace("modular, random", "modular, ramdon"), "comparisons.0.methods.1"),
+        (GOOD.replace("name: tiny", "name: Tiny Sweep"), "name"),
+        (GOOD + "extra: 1\n", "extra"),
+    ],
+)
+def test_malformed_file_is_an_error_naming_the_key(tmp_path: Path, text: str, key: str) -> None:
+    path = write(tmp_path, text)
+    with pytest.raises(ConfigError) as error:
+        load_experiment(path)
+    message = str(error.value)
+    assert str(path) in message
+    assert f"{key}:" in message
+
+
+def test_modular_with_algorithmic_actions_is_rejected(tmp_path: Path) -> None:
+    text = GOOD.replace("[modular, random]}", "[modular], actions: [algorithmic]}")
+    with pytest.raises(ConfigError, match=r"comparisons\.0\.actions"):
+        load_experiment(write(tmp_path, text))
+
+
+def test_paper_file_is_the_full_protocol() -> None:
+    paper = load_experiment(PAPER)
+    assert paper.sweep.robots == tuple(range(4, 37, 4))
+    assert paper.sweep.seeds.count == 20
+    assert paper.sweep.arenas == ("arena1", "arena2", "arena3")
+    assert paper.protocol.learning_hours == 12.0
+    assert paper.protocol.evaluation_minutes == 20.0
+    runs = expand(paper)
+    learning = [run for run in runs if run.learns]
+    # 7 learning configurations (modular delta with sigma in degrees and in steps,
+    # R-learning delta, CT Q-learning, modular omega, R-learning omega, R-learning
+    # with algorithmic actions) x 3 arenas x 9 robot counts x 20 seeds.
+    assert len(learning) == 7 * 3 * 9 * 20
+    assert len(runs) - len(learning) == 2 * 3 * 9 * 20
+    steps = sum(run.robot_steps for run in learning)
+    assert 30e9 < steps < 35e9
+
+
+def test_run_ids_are_stable_and_independent_of_order(tmp_path: Path) -> None:
+    one = load_experiment(write(tmp_path, GOOD))
+    swapped = with_overrides(
+        one,
+        {"comparisons": [{"name": "methods", "methods": ["random", "modular"]}]},
+    )
+    ids = sorted(run.run_id for run in expand(one))
+    assert ids == sorted(run.run_id for run in expand(swapped))
+    assert len(set(ids)) == len(ids) == 4
+    # A known id pins the hash against accidental changes (which would make every
+    # committed result look unfinished).
+    random_seed0 = next(r for r in expand(one) if r.method == "random" and r.seed == 0)
+    assert random_seed0.learning_hours == 0.0 and random_seed0.reward == "none"
+    assert random_seed0.run_id == "5b60fd4cd93cf2e7"
+    more = with_overrides(one, {"sweep.seeds.count": 3})
+    assert set(ids) < {run.run_id for run in expand(more)}
+    longer = with_overrides(one, {"protocol.learning_hours": 0.02})
+    changed = {run.run_id for run in expand(longer)} - set(ids)
+    assert len(changed) == 2  # the modular runs; random has no learning phase
+
+
+def test_shared_runs_are_run_once_and_tasks_batch_seeds() -> None:
+    quick = load_experiment(QUICK)
+    runs = expand(quick)
+    assert len({run.run_id for run in runs}) == len(runs)
+    lines = {c.name: lines_of(quick, c) for c in quick.comparisons}
+    assert {(line.method, line.reward) for line in lines["rewards"]} == {
+        ("modular", "delta"),
+        ("modular", "omega"),
+        ("r_learning", "delta"),
+        ("r_learning", "omega"),
+    }
+    assert [line.actions for line in lines["actions"]] == ["vectorial", "algorithmic"]
+    tasks = make_tasks(runs, rows_per_batch=24)
+    assert sorted(r.run_id for t in tasks for r in t.runs) == sorted(r.run_id for r in runs)
+    for task in tasks:
+        keys = {run.batch_key for run in task.runs}
+        assert len(keys) == 1 and len(task.runs) <= max(1, 24 // task.runs[0].robots)
+    # 20 seeds of 28 robots in batches of at most 360 // 28 = 12 worlds: 2 x 10.
+    paper = load_experiment(PAPER)
+    group = [r for r in expand(paper) if r.robots == 28 and r.method == "random"]
+    group = [r for r in group if r.arena == "arena1"]
+    assert sorted(len(t.runs) for t in make_tasks(group, 360)) == [10, 10]
+
+
+@pytest.mark.parametrize(
+    "path", sorted((ROOT / "config" / "experiments").glob("*.yaml")), ids=lambda p: p.name
+)
+def test_every_shipped_experiment_file_loads(path: Path) -> None:
+    experiment = load_experiment(path)
+    assert experiment.name == path.stem
+    assert expand(experiment)
