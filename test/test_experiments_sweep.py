@@ -132,7 +132,8 @@ def test_batched_and_alone_give_the_same_run(tiny: Path) -> None:
 
 
 def test_dask_gives_the_local_results(tiny: Path, reference: Path, tmp_path: Path) -> None:
-    distributed = pytest.importorskip("distributed")
+    import distributed  # a pinned dependency: its absence is a failure, not a skip
+
     with distributed.LocalCluster(
         n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
     ) as cluster:
