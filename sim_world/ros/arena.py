@@ -42,7 +42,7 @@ from sim_world.ros.conversions import (
     stamp,
 )
 from sim_world.ros.conversions import observation_message as to_message
-from sim_world.ros.lockstep import TIMEOUT, CommandCollector
+from sim_world.ros.lockstep import CommandCollector
 from sim_world.ros.markers import ArenaMarkers
 from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
 from sim_world.types import Command
@@ -50,7 +50,6 @@ from sim_world.types import Command
 log = logging.getLogger("arena")
 DUPLICATE = "duplicate_controller"  # counted once per status period while it lasts
 DISCOVERY_SETTLE = 1.0  # wall s between "all matched" and the duplicate check
-STARTUP_GRACE = 15.0  # wall s after the start in which a duplicate still refuses the run
 
 
 class StartupError(RuntimeError):
@@ -160,7 +159,12 @@ class ArenaNode(Node):
         settle = time.monotonic() + DISCOVERY_SETTLE
         while not stop and time.monotonic() < settle:
             executor.spin_once(timeout_sec=0.05)
-        _refuse(self.duplicated())
+        duplicates = self.duplicated()
+        if duplicates:
+            raise StartupError(
+                f"more than one controller publishes commands for robots {_ranges(duplicates)}; "
+                "each robot id must run exactly once"
+            )
 
     # ---- ticking ---------------------------------------------------------------
     def publish_observation(self, observation: Any) -> None:
@@ -182,6 +186,11 @@ class ArenaNode(Node):
                 executor.spin_once(timeout_sec=tick_end - now)
                 continue
             if self.collector.ready(now):
+                if self.collector.absent():
+                    # Nobody to wait for means no spin below: take in what absent
+                    # robots sent, or a swarm whose every controller once stalled
+                    # would never hear them again.
+                    executor.spin_once(timeout_sec=0.0)
                 return
             for robot in self.collector.to_resend(now):
                 self.obs_pubs[robot].publish(self.messages[robot])
@@ -214,14 +223,7 @@ class ArenaNode(Node):
             self.log_progress(end)
         if end >= self.next_status:
             self.next_status = end + self.settings.status_period
-            duplicates = self.duplicated()
-            # On a loaded machine discovery may report the second controller of a
-            # robot only after the start: that is still a start-up refusal. Not so
-            # for a robot whose controller went silent: a killed process's writer
-            # lingers until its DDS lease ends, beside the restarted one's.
-            if time.monotonic() - self.started < STARTUP_GRACE:
-                _refuse([r for r in duplicates if not self.collector.counts[(r, TIMEOUT)]])
-            for robot in duplicates:  # one that started later, during the run
+            for robot in self.duplicated():  # one that started during the run
                 self.collector.count(robot, DUPLICATE)
             self.publish_status(end, final=False)
 
@@ -281,14 +283,6 @@ class ArenaNode(Node):
         summary = self.status(float(observation.time)) | {"stopped": stop.reason}
         summary["wall_seconds"] = time.monotonic() - started
         return summary
-
-
-def _refuse(duplicates: list[int]) -> None:
-    if duplicates:
-        raise StartupError(
-            f"more than one controller publishes commands for robots {_ranges(duplicates)}; "
-            "each robot id must run exactly once"
-        )
 
 
 def _ranges(ids: list[int]) -> str:
