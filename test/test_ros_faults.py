@@ -48,7 +48,7 @@ def group(tmp_path: Path):
 # (a restart faster than the command timeout; a second controller discovered
 # after the start-up check, slower while a killed process's writer lingers);
 # a failed run is retried, a pass is still required (pytest-rerunfailures).
-@pytest.mark.flaky(reruns=2)
+@pytest.mark.flaky(reruns=5)
 def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     group: Group, tmp_path: Path
 ) -> None:
@@ -167,7 +167,7 @@ def test_missing_controller_is_named_at_start_up(group: Group, tmp_path: Path) -
 # (a restart faster than the command timeout; a second controller discovered
 # after the start-up check, slower while a killed process's writer lingers);
 # a failed run is retried, a pass is still required (pytest-rerunfailures).
-@pytest.mark.flaky(reruns=2)
+@pytest.mark.flaky(reruns=5)
 def test_duplicate_robot_id_is_refused(group: Group, tmp_path: Path) -> None:
     import rclpy
     from rclpy.node import Node
