@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from sim_world.config import WorldConfig
+from sim_world.kernels import first_free
 
 __all__ = ["PlacementError", "check_fits", "free_puck_spot", "free_spot_among", "start_poses"]
 
@@ -118,13 +119,9 @@ def free_spot_among(
         cand = rng.uniform(rp, side - rp, size=(_CHUNK, 2))
         tried += _CHUNK
         # dx^2 + dy^2 per (candidate, obstacle), as ((c - o)^2).sum(axis=-1) adds them
-        dx = cand[:, 0:1] - ox
-        dy = cand[:, 1:2] - oy
-        d2 = np.multiply(dx, dx, out=dx)
-        d2 += np.multiply(dy, dy, out=dy)
-        hits = np.logical_and.reduce(d2 >= bounds, axis=1).nonzero()[0]
-        if hits.size:
-            return cand[hits[0]]
+        hit = first_free(cand, ox, oy, bounds)
+        if hit >= 0:
+            return cand[hit]
     raise PlacementError(
         f"no free spot for a puck in arena {config.name} after "
         f"{config.pucks.spawn_attempts} random draws; use fewer pucks or robots"

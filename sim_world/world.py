@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from sim_world.config import WorldConfig
+from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach
 from sim_world.physics import SPARE_ROWS, Arena
 from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
 from sim_world.seeding import world_rng
@@ -169,6 +170,9 @@ class WorldBatch:
         self._carrying = np.zeros(self.rows, dtype=bool)
         self._led = np.zeros(self.rows, dtype=np.uint8)
         self._delivered = np.zeros((self.worlds, len(cfg.arena.bases)), dtype=np.int64)
+        self._puck_d2 = np.empty((self.worlds, n, cfg.pucks.count))
+        self._reaching = np.empty(self.rows, dtype=np.int64)  # rows found by a kernel
+        self._bases_reached = np.empty(self.rows, dtype=np.int64)
         self.tick = 0
         return self._observe(), {"seeds": seeds}
 
@@ -260,64 +264,41 @@ class WorldBatch:
         at once whose corrected velocity would point backwards stops instead.
         """
         contacts, walls = self._sensed.contacts, self._sensed.walls
-        touching_walls = np.logical_or.reduce(walls, axis=None)
-        if not contacts.rows.size and not touching_walls:
-            return velocity
-        out = velocity.copy()
-        if contacts.rows.size:
-            n = contacts.normals.view(float).reshape(-1, 2)
-            into = np.maximum(np.add.reduce(velocity[contacts.rows] * n, axis=1), 0.0)
-            out[:, 0] -= np.bincount(contacts.rows, into * n[:, 0], minlength=self.rows)
-            out[:, 1] -= np.bincount(contacts.rows, into * n[:, 1], minlength=self.rows)
-        if touching_walls:  # walls x = side, y = side (positive), x = 0, y = 0 (negative)
-            blocked = walls[:, :2] & (out > 0.0) | walls[:, 2:] & (out < 0.0)
-            out[blocked] = 0.0
-        backwards = np.add.reduce(out * velocity, axis=1) < 0.0
-        out[backwards] = 0.0
+        out = np.empty_like(velocity)
+        normals = contacts.normals.view(float).reshape(-1, 2)
+        hold_back(velocity, contacts.rows, normals, walls, out)
         return out
 
     def _deliver(self, events: Events) -> None:
-        if not np.logical_or.reduce(self._carrying):
-            return
-        dx = self._xy[:, 0:1] - self._centres[:, 0]
-        dy = self._xy[:, 1:2] - self._centres[:, 1]
-        inside = (dx * dx + dy * dy < self._radii2) & self._carrying[:, None]
-        if not np.logical_or.reduce(inside, axis=None):
-            return
-        for row in np.logical_or.reduce(inside, axis=1).nonzero()[0]:
-            base = int(np.argmax(inside[row]))
+        rows, bases = self._reaching, self._bases_reached
+        found = deliveries(self._xy, self._carrying, self._centres, self._radii2, rows, bases)
+        for row, base in zip(rows[:found].tolist(), bases[:found].tolist(), strict=True):
             self._carrying[row] = False
             events.delivered[row] = True
             events.delivered_base[row] = base
             self._delivered[row // self.robots, base] += 1
             x, y = self._xy[row]
-            events.records.append(Event("delivery", self.tick, int(row), float(x), float(y), base))
+            events.records.append(Event("delivery", self.tick, row, float(x), float(y), base))
 
     def _pick_up(self, events: Events) -> None:
         if self.config.pucks.count == 0:
             return
-        shape = (self.worlds, self.robots, 1)
-        dx = self._xy[:, 0].reshape(shape) - self._pucks[:, None, :, 0]
-        dy = self._xy[:, 1].reshape(shape) - self._pucks[:, None, :, 1]
-        d2 = dx * dx + dy * dy  # (W, N, P)
-        reach = d2 <= self._pickup2
-        if not np.logical_or.reduce(reach, axis=None):
+        d2, rows = self._puck_d2, self._reaching  # (W, N, P), (B,)
+        found = puck_reach(self._xy, self._pucks, self._carrying, self._pickup2, d2, rows)
+        if not found:
             return
-        reach &= ~self._carrying.reshape(shape)
-        self._moved: dict[int, set[int]] = {}
-        for w, i in zip(*reach.any(axis=2).nonzero(), strict=True):
-            self._take(int(w), int(i), d2[w, i], reach[w, i], events)
+        # d2 was computed before this tick's respawns: a puck that another robot
+        # of the world took (and that was moved) must not be taken again
+        taken = np.zeros((self.worlds, self.config.pucks.count), dtype=bool)
+        for row in rows[:found].tolist():
+            w, i = divmod(row, self.robots)
+            j = nearest_puck(d2[w, i], self._pickup2, taken[w])
+            if j >= 0:
+                taken[w, j] = True
+                self._take(w, row, j, events)
 
-    def _take(self, w: int, i: int, d2: np.ndarray, reach: np.ndarray, events: Events) -> None:
-        # d2 and reach were computed before this tick's respawns: a puck that
-        # another robot took (and that was moved) must not be taken again.
-        reach = reach & self._fresh_mask(w)
-        if not reach.any():
-            return
-        j = int(np.flatnonzero(reach)[np.argmin(d2[reach])])
-        row = w * self.robots + i
+    def _take(self, w: int, row: int, j: int, events: Events) -> None:
         x, y = self._pucks[w, j]
-        self._moved.setdefault(w, set()).add(j)
         self._carrying[row] = True
         events.picked_up[row] = True
         events.records.append(Event("pickup", self.tick, row, float(x), float(y), -1))
@@ -325,11 +306,6 @@ class WorldBatch:
         self._pucks[w, j] = free_spot_among(
             self.config, self._rngs[w], pucks[:j], pucks[j + 1 :], robots
         )
-
-    def _fresh_mask(self, w: int) -> np.ndarray:
-        mask = np.ones(self.config.pucks.count, dtype=bool)
-        mask[list(self._moved.get(w, ()))] = False
-        return mask
 
     def _observe(self) -> Observation:
         theta = wrap_angle(self._theta)
