@@ -70,6 +70,11 @@ def main() -> None:
     args = parser.parse_args()
     print(describe())
     print(f"work item: {args.worlds} worlds, {args.minutes:g} simulated min of learning, 1 core")
+    # warm-up: the first run in a process loads (or compiles) the world's numba
+    # kernels; a sweep's worker pays that once, not once per work item
+    start = time.perf_counter()
+    measure("modular", 4, 1, 0.1)
+    print(f"warm-up (kernels loaded or compiled): {time.perf_counter() - start:.1f} s")
     at36 = {}
     for method in LEARNERS:
         at36[method] = measure(method, 36, args.worlds, args.minutes)

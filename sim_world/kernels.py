@@ -27,6 +27,7 @@ SECTORS = 8
 _TWO_PI = 2.0 * math.pi
 _SECTOR_WIDTH = _TWO_PI / SECTORS
 _INV_SECTOR_WIDTH = 1.0 / _SECTOR_WIDTH
+_TAN_22_5 = math.tan(math.radians(22.5))
 _INF_BITS = np.int64(np.array(np.inf).view(np.int64).item())
 
 
@@ -73,6 +74,11 @@ def sense_batch(
     """Readings of every robot of a batch; returns the number of touching pairs."""
     side, radius, reach2, touch2 = geometry[0], geometry[1], geometry[2], geometry[3]
     cos_hw, sin_hw = geometry[4], geometry[5]
+    # sectors either side of the bearing's that a disc apart from the observer may
+    # reach: centres 45 deg apart, the bearing <= 22.5 deg off its sector's
+    hw = math.atan2(sin_hw, cos_hw)
+    span = math.floor((hw + math.radians(30.0) + math.radians(22.5)) / _SECTOR_WIDTH + 1e-6)
+    apart2 = 4.0 * radius * radius
     in_range_max, floor, touch_wall = geometry[6], geometry[7], geometry[8]
     key_high = ~key_low
     r2 = radius * radius
@@ -118,7 +124,25 @@ def sense_batch(
                 contact_normals[contacts, 1] = (dy - dx * rat) * scale
                 contacts += 1
             fr, fi = _cmul(dx, dy, ur, ui)  # the other's centre in the observer's frame
-            for k in range(SECTORS):
+            # Only sectors near the bearing can hold the disc: it is within
+            # hw + asin(R / D) of a sector it is in, asin(R / D) <= 30 deg
+            # for bodies apart (D >= 2R). k0 is the sector whose centre is
+            # nearest the bearing (by comparisons; near a boundary either is fine).
+            if d2 >= apart2 and span < 4:
+                along, across = abs(fr), abs(fi)
+                if across <= along * _TAN_22_5:
+                    k0 = 0 if fr > 0.0 else 4
+                elif along <= across * _TAN_22_5:
+                    k0 = 2 if fi > 0.0 else 6
+                elif fi > 0.0:
+                    k0 = 1 if fr > 0.0 else 3
+                else:
+                    k0 = 7 if fr > 0.0 else 5
+                first_k, tested = k0 - span, 2 * span + 1
+            else:
+                first_k, tested = 0, SECTORS
+            for step in range(tested):
+                k = (first_k + step) & (SECTORS - 1)
                 lr, li = _cmul(fr, fi, left_re[k], left_im[k])  # D e^{i(g - hw)}
                 rr, ri = _cmul(fr, fi, right_re[k], right_im[k])  # D e^{i(g + hw)}
                 off = li if li > -ri else -ri
