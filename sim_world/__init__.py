@@ -5,6 +5,8 @@ Public API (docs/architecture.md, "World core API"): `World`, `WorldBatch`,
 (`load_world_config`, `WorldConfig` and its groups).
 """
 
+import importlib
+
 from sim_world.config import (
     SECTORS,
     ArenaConfig,
@@ -18,7 +20,6 @@ from sim_world.config import (
     load_world_config,
 )
 from sim_world.configio import ConfigError
-from sim_world.placement import PlacementError
 from sim_world.types import (
     KIND_NONE,
     KIND_ROBOT,
@@ -32,7 +33,19 @@ from sim_world.types import (
     Events,
     Observation,
 )
-from sim_world.world import World, WorldBatch
+
+# The world and placement modules load the compiled kernels (numba and LLVM,
+# about 50 MB): they are imported on first use, so that a robot's controller,
+# which imports sim_world only for its types and settings, never loads them.
+_LAZY = {"World": "world", "WorldBatch": "world", "PlacementError": "placement"}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f"sim_world.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'sim_world' has no attribute {name!r}")
 
 __all__ = [
     "KIND_NONE",
