@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import os
@@ -37,18 +38,20 @@ def _wait_for(predicate, timeout: float, what: str, group: Group | None = None) 
         time.sleep(0.05)
 
 
+_DOMAINS = itertools.count(40)  # one DDS domain per test (and per retry)
+
+
 @pytest.fixture
-def group(tmp_path: Path):
+def group(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
+    # Writers of an earlier test's killed processes linger in discovery for a
+    # while; in a domain of its own a test sees only its own nodes (the
+    # in-process probes and rogues included: rclpy reads the variable too).
+    monkeypatch.setenv("ROS_DOMAIN_ID", str(next(_DOMAINS)))
     group = Group(tmp_path, child_environment())
     yield group
     group.stop_all(10.0)
 
 
-# DDS discovery and process start-up times decide these two runs' interleaving
-# (a restart faster than the command timeout; a second controller discovered
-# after the start-up check, slower while a killed process's writer lingers);
-# a failed run is retried, a pass is still required (pytest-rerunfailures).
-@pytest.mark.flaky(reruns=5)
 def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     group: Group, tmp_path: Path
 ) -> None:
@@ -67,6 +70,10 @@ def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     _wait_for(policy.exists, 60, "robot 1's first save", group)
     group.procs["c1"].send_signal(signal.SIGKILL)
     group.procs["c1"].wait()
+    # restart only once the arena has given up on it (else a quick restart may
+    # answer within the command timeout and no fault is counted)
+    arena_log = tmp_path / "arena.log"
+    _wait_for(lambda: "robot 1 sent no command" in arena_log.read_text(), 60, "the timeout")
     saved = policy.stat().st_mtime_ns
     again = _argv(CONTROLLER, "--robot-id", "1", "--seed", "4", "--policy-in", str(policy))
     group.start("c1_again", [*again, "--policy-out", str(policy), *saving])
@@ -75,9 +82,13 @@ def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     summary = json.loads((tmp_path / "arena.json").read_text())
     assert summary["ticks"] == 4000 and summary["stopped"] == "duration reached"
     faults = summary["faults_per_robot"]
-    assert faults["1"]["timeout"] == 1 and faults["1"]["absent_tick"] > 0
+    # A restarted controller first works through the observations queued for it
+    # while absent, answering old ticks ("late"): it may time out once more
+    # before it has caught up (docs/ros.md, "Faults").
+    assert faults["1"]["timeout"] >= 1 and faults["1"]["absent_tick"] > 0
     assert "0" not in faults and "2" not in faults, faults
     assert summary["absent"] == [], "robot 1 did not rejoin"
+    assert summary["duplicated"] == [], "the restarted controller was taken for a duplicate"
     assert policy.stat().st_mtime_ns > saved, "the restarted controller did not save"
     run = read_run(tmp_path / "bag", robots=3)
     assert not np.isnan(run.pose).any()
@@ -163,11 +174,6 @@ def test_missing_controller_is_named_at_start_up(group: Group, tmp_path: Path) -
     assert "no controller matched for robots 2 after 4 s" in log, log
 
 
-# DDS discovery and process start-up times decide these two runs' interleaving
-# (a restart faster than the command timeout; a second controller discovered
-# after the start-up check, slower while a killed process's writer lingers);
-# a failed run is retried, a pass is still required (pytest-rerunfailures).
-@pytest.mark.flaky(reruns=5)
 def test_duplicate_robot_id_is_refused(group: Group, tmp_path: Path) -> None:
     import rclpy
     from rclpy.node import Node

@@ -122,3 +122,29 @@ def test_realtime_holds_the_newest_command_until_it_is_too_old() -> None:
     linear, _, _ = c.take(3.0)
     assert linear.tolist() == [0.0, 0.0]
     assert c.counts[(0, lockstep.STALE)] == 1 and c.counts[(1, lockstep.STALE)] == 1
+
+
+def test_two_writers_at_once_are_a_duplicate_and_a_later_writer_takes_over() -> None:
+    c = _collector()
+    c.begin(0, now=0.0)
+    c.offer(0, _msg(0, 0, 0.1), 0.01, writer=b"first")
+    c.offer(0, _msg(0, 0, 0.2), 0.02, writer=b"second")  # both running: a duplicate
+    assert c.duplicated == {0}
+    c.offer(1, _msg(1, 0), 0.03, writer=b"one")
+    c.offer(2, _msg(2, 0), 0.03, writer=b"two")
+    linear, _, _ = c.take(0.03)
+    assert linear[0] == 0.1  # the second writer's command was ignored
+    # a writer heard again only after the window (a restarted controller) takes over
+    later = _collector()
+    later.begin(0, now=0.0)
+    later.offer(0, _msg(0, 0, 0.1), 0.0, writer=b"killed")
+    later.begin(1, now=5.0)
+    later.offer(0, _msg(0, 1, 0.2), 5.0 + lockstep.DUPLICATE_WINDOW, writer=b"restarted")
+    later.offer(0, _msg(0, 1, 0.3), 5.1 + lockstep.DUPLICATE_WINDOW, writer=b"killed")
+    assert later.duplicated == {0}  # the first writer came back while the new one runs
+    clean = _collector(robots=1)
+    clean.begin(0, now=0.0)
+    clean.offer(0, _msg(0, 0), 0.0, writer=b"old")
+    clean.begin(1, now=3.0)
+    clean.offer(0, _msg(0, 1, 0.2), 3.0, writer=b"new")
+    assert clean.duplicated == set() and clean.take(3.0)[0][0] == 0.2

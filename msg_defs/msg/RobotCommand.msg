@@ -22,3 +22,9 @@ geometry_msgs/Twist twist
 # What the robot shows on its LEDs from this tick on
 # (RobotObservation.LED_*); the other robots see it.
 uint8 led_state
+
+# Identifies the running controller that sent this command: a random
+# non-zero number drawn when the controller's node starts (0: not given).
+# Commands for one robot from two senders at once mean two controllers run
+# for it; the arena then stops the run with an error.
+uint64 sender

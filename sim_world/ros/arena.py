@@ -17,6 +17,7 @@ their slower periods.
 
 from __future__ import annotations
 
+import functools
 import json
 import logging
 import time
@@ -48,12 +49,14 @@ from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
 from sim_world.types import Command
 
 log = logging.getLogger("arena")
-DUPLICATE = "duplicate_controller"  # counted once per status period while it lasts
-DISCOVERY_SETTLE = 1.0  # wall s between "all matched" and the duplicate check
+
+
+DUPLICATED = "duplicate controller"  # the stop reason when a robot has two controllers
 
 
 class StartupError(RuntimeError):
-    """The run cannot start: controllers missing after the timeout, or duplicated."""
+    """The run cannot start (controllers missing after the timeout) or go on (a robot
+    has two controllers)."""
 
 
 class ArenaNode(Node):
@@ -98,7 +101,7 @@ class ArenaNode(Node):
         self.command_topics = [topics.robot_topic(i, topics.COMMAND) for i in range(robots)]
         for i, name in enumerate(self.command_topics):
             self.create_subscription(
-                RobotCommand, name, lambda msg, i=i: self._on_command(i, msg), topics.LOCKSTEP
+                RobotCommand, name, functools.partial(self._on_command, i), topics.LOCKSTEP
             )
         self.delivered_total = 0
         self.ticks = 0
@@ -118,7 +121,7 @@ class ArenaNode(Node):
         return value
 
     def _on_command(self, robot: int, msg: RobotCommand) -> None:
-        self.collector.offer(robot, msg, time.monotonic())
+        self.collector.offer(robot, msg, time.monotonic(), msg.sender or None)
 
     # ---- start-up --------------------------------------------------------------
     def missing(self) -> list[int]:
@@ -130,10 +133,6 @@ class ArenaNode(Node):
             if self.obs_pubs[i].get_subscription_count() < want
             or self.count_publishers(self.command_topics[i]) < 1
         ]
-
-    def duplicated(self) -> list[int]:
-        """Robots with more than one controller publishing their commands."""
-        return [i for i, t in enumerate(self.command_topics) if self.count_publishers(t) > 1]
 
     def wait_for_controllers(self, executor: Any, stop: runtime.StopFlag) -> None:
         """Spin until every controller (and recorder) is matched; StartupError on timeout."""
@@ -154,17 +153,6 @@ class ArenaNode(Node):
                     f"{self.settings.startup_timeout:g} s (arena.startup_timeout)"
                 )
             executor.spin_once(timeout_sec=0.05)
-        # Discovery reports writers one by one: give a second controller of the
-        # same robot a moment to show up before judging.
-        settle = time.monotonic() + DISCOVERY_SETTLE
-        while not stop and time.monotonic() < settle:
-            executor.spin_once(timeout_sec=0.05)
-        duplicates = self.duplicated()
-        if duplicates:
-            raise StartupError(
-                f"more than one controller publishes commands for robots {_ranges(duplicates)}; "
-                "each robot id must run exactly once"
-            )
 
     # ---- ticking ---------------------------------------------------------------
     def publish_observation(self, observation: Any) -> None:
@@ -223,8 +211,6 @@ class ArenaNode(Node):
             self.log_progress(end)
         if end >= self.next_status:
             self.next_status = end + self.settings.status_period
-            for robot in self.duplicated():  # one that started during the run
-                self.collector.count(robot, DUPLICATE)
             self.publish_status(end, final=False)
 
     def log_progress(self, end: float) -> None:
@@ -248,6 +234,7 @@ class ArenaNode(Node):
             "absent": self.collector.absent(),
             "faults": self.collector.totals(),
             "faults_per_robot": self.collector.per_robot(),
+            "duplicated": sorted(self.collector.duplicated),
         }
 
     def publish_status(self, sim_time: float, final: bool) -> None:
@@ -275,6 +262,8 @@ class ArenaNode(Node):
             pending = None
             tick_end = started + (self.ticks + 1) * period if realtime else None
             self.collect(executor, stop, tick_end)
+            if self.collector.duplicated:
+                stop.set(DUPLICATED)
             if stop:
                 break
             observation, pending = self.advance(observation)
@@ -325,8 +314,7 @@ def main(args: list[str] | None = None) -> None:
         summary = node.run(executor, stop)
     except (StartupError, ConfigError) as error:
         log.error("%s", error)
-        runtime.finish(executor)
-        raise SystemExit(2) from None
+        runtime.abort(executor, 2)
     log.info(
         "stopped (%s) after %d ticks, %.1f simulated s: %d pucks delivered; faults %s",
         summary["stopped"],
@@ -337,6 +325,12 @@ def main(args: list[str] | None = None) -> None:
     )
     if options.summary:
         options.summary.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
+    if summary["stopped"] == DUPLICATED:
+        log.error(
+            "more than one controller publishes commands for robots %s; each robot id must "
+            "run exactly once", _ranges(summary["duplicated"]),
+        )  # fmt: skip
+        runtime.abort(executor, 2)
     node.destroy_node()
     runtime.finish(executor)
 

@@ -42,11 +42,19 @@ LATE = "late"
 log = logging.getLogger(__name__)
 
 
+# Two writers sending commands for one robot less than this many wall seconds
+# apart are two controllers running at once (a restarted controller's first
+# command comes well after its killed predecessor's last one).
+DUPLICATE_WINDOW = 0.5
+
+
 @dataclass
 class _Slot:
     command: CheckedCommand | None = None
     received: float = -np.inf  # wall time of the newest accepted command, s
     present: bool = True
+    writer: object = None  # the sender whose commands this robot follows
+    writer_heard: float = -np.inf  # wall time of its newest message, s
 
 
 class CommandCollector:
@@ -81,6 +89,8 @@ class CommandCollector:
         # asks after every message, costs O(1) per question, not O(N).
         self._waiting: set[int] = set()
         self._resend_at = np.inf
+        self.duplicated: set[int] = set()
+        """Robots that two controllers sent commands for at once (see `offer`)."""
 
     def count(self, robot: int, reason: str) -> None:
         """Count one problem; log its 1st, 10th, 100th, ... occurrence."""
@@ -100,11 +110,24 @@ class CommandCollector:
         if not self.realtime:
             self._waiting = {i for i, s in enumerate(self._slots) if s.present}
 
-    def offer(self, robot: int, msg, now: float) -> None:
-        """Take robot `robot`'s command message (swarm_msgs/RobotCommand) received at `now`."""
+    def offer(self, robot: int, msg, now: float, writer: object = None) -> None:
+        """Take robot `robot`'s command message (swarm_msgs/RobotCommand) received at `now`.
+
+        `writer` identifies the controller that sent it (`msg.sender`). Messages
+        from a second writer less than `DUPLICATE_WINDOW` s after the first
+        one's put the robot in `duplicated` and are ignored; after that gap
+        the new writer takes over (a restarted controller).
+        """
         if not 0 <= robot < self.robots:
             return
         slot = self._slots[robot]
+        if writer is not None:
+            if slot.writer is not None and writer != slot.writer:
+                if now - slot.writer_heard < DUPLICATE_WINDOW:
+                    self.duplicated.add(robot)
+                    return
+                slot.writer = writer
+            slot.writer, slot.writer_heard = writer, now
         if not slot.present:
             slot.present = True
             log.info("robot %d is back (command for tick %d)", robot, msg.tick)

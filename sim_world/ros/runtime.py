@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
 from types import FrameType
 
@@ -91,6 +93,23 @@ def finish(executor: Executor | None = None) -> None:
         executor.shutdown(timeout_sec=1.0)
     if rclpy.ok():
         rclpy.shutdown()
+
+
+def abort(executor: Executor | None, code: int, teardown: float = 5.0) -> None:
+    """Exit now with status `code`: for a run that could not start (nothing to save).
+
+    rclpy's teardown is tried for at most `teardown` wall seconds (it can hang
+    here, in the executor's shutdown or in the interpreter's final clean-up),
+    then the process exits without running Python's finalisers.
+    """
+    watchdog = threading.Timer(teardown, os._exit, (code,))
+    watchdog.daemon = True
+    watchdog.start()
+    finish(executor)
+    logging.shutdown()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
 
 
 def parser(prog: str, description: str) -> argparse.ArgumentParser:

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import logging
 import os
+import secrets
 from pathlib import Path
 from typing import Any
 
@@ -96,7 +97,9 @@ class ControllerNode(Node):
             RobotObservation, f"{ns}/observation", self.on_observation, topics.LOCKSTEP
         )
         self.last: RobotCommand | None = None
-        self.reply = RobotCommand()  # refilled every tick; publish copies it out
+        # refilled every tick (publish copies it out); `sender` tells this running
+        # controller from any other one started for the same robot
+        self.reply = RobotCommand(sender=secrets.randbits(63) | 1)
         self.stale = 0
         self.next_save = self.settings.save_period
 
