@@ -28,7 +28,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-pydantic</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- pymunk 7.4 (its pymunk.batch module), rosbags, pyarrow, dask, tqdm and, for
+  <!-- pymunk 7.4 (its pymunk.batch module), numba (with an llvmlite recent enough
+       for its fma), rosbags, pyarrow, dask, tqdm and, for
        the tests, mcap-ros2-support have no rosdep keys at the versions needed:
        on a ROS install they come from PyPI, `pip install -r requirements-ros.txt`
        (README, "On a ROS 2 install"). -->
