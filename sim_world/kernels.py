@@ -103,8 +103,12 @@ def sense_batch(
         perp[0], perp[1], perp[2], perp[3] = side - ax, side - ay, ax, ay
         for j in range(4):
             walls[a, j] = perp[j] < touch_wall
-        # robots: each other robot of the world within reach, in index order,
-        # tested in all 8 sectors by the exact disc-in-wedge test
+        # robots: each other robot of the world within reach, in index order, by
+        # the exact disc-in-wedge test in the sectors its disc may reach. The
+        # nearest per sector and its index travel as one int64 key: a
+        # non-negative double orders like its bit pattern, so its low bits can
+        # carry the index (a tie goes to the lower index; the distance loses
+        # under 1e-12 of itself)
         best[:] = _INF_BITS
         first = a - a % robots
         for b in range(first, first + robots):

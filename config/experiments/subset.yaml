@@ -1,7 +1,8 @@
-# The largest subset of paper.yaml that fits in about 40 minutes of this
-# 2-core machine: every arena, robot count, method and reward of the paper's
-# figures (and the council's sigma in degrees and in steps), but 2 seeds
-# instead of 20 and 0.5 simulated hours of learning instead of 12. Why the
+# A subset of paper.yaml that fits in about 50 minutes of this 2-core
+# machine: every arena, robot count, method and reward of the paper's
+# figures (and the council's sigma in degrees and in steps), but 10 seeds
+# instead of 20 and 0.5 simulated hours of learning instead of 12 (seeds 0-1
+# were run first, seeds 2-9 added later by resuming). Why the
 # shorter phase: the learning curves (this subset's own, every arena and
 # robot count, 5-minute windows; and config/experiments/convergence_long.yaml,
 # 2 hours at 36 robots) stay flat within noise after the first windows for
@@ -13,12 +14,12 @@
 # full protocol is paper.yaml.
 name: subset
 description: >-
-  paper.yaml with 2 seeds and 0.5 simulated hours of learning (all arenas,
+  paper.yaml with 10 seeds and 0.5 simulated hours of learning (all arenas,
   robot counts, methods and rewards).
 sweep:
   arenas: [arena1, arena2, arena3]
   robots: [4, 8, 12, 16, 20, 24, 28, 32, 36]
-  seeds: {first: 0, count: 2}
+  seeds: {first: 0, count: 10}
 protocol:
   learning_hours: 0.5
   evaluation_minutes: 20.0

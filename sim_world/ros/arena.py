@@ -49,14 +49,11 @@ from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
 from sim_world.types import Command
 
 log = logging.getLogger("arena")
-
-
 DUPLICATED = "duplicate controller"  # the stop reason when a robot has two controllers
 
 
 class StartupError(RuntimeError):
-    """The run cannot start (controllers missing after the timeout) or go on (a robot
-    has two controllers)."""
+    """The run cannot start: controllers missing after the start-up timeout."""
 
 
 class ArenaNode(Node):

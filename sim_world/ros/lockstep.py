@@ -18,6 +18,9 @@ Lockstep protocol (mode ``lockstep``):
 4. The world does not wait for absent robots (they get zero commands, counted
    per tick); any command from an absent robot marks it present again, so a
    restarted controller rejoins at the next tick.
+5. Every command carries its controller's random `sender` number: commands
+   for one robot from two senders at once put it in `duplicated` (the arena
+   then stops the run); a new sender after a pause takes over.
 
 Mode ``realtime``: the world ticks on a wall-clock timer whatever arrives;
 each robot's newest valid command (for the current tick or an earlier one)
