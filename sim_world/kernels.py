@@ -25,8 +25,6 @@ __all__ = ["deliveries", "first_free", "hold_back", "nearest_puck", "puck_reach"
 
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
-_SECTOR_WIDTH = _TWO_PI / SECTORS
-_INV_SECTOR_WIDTH = 1.0 / _SECTOR_WIDTH
 _TAN_22_5 = math.tan(math.radians(22.5))
 _INF_BITS = np.int64(np.array(np.inf).view(np.int64).item())
 
@@ -55,7 +53,8 @@ def sense_batch(
     unit_im,  # (B,) -sin(theta): e^{-i theta}
     led,  # (B,) uint8
     robots,  # robots per world
-    geometry,  # (side, radius, reach2, touch2, cos_hw, sin_hw, in_range, floor, touch_wall)
+    geometry,  # (side, radius, reach2, touch2, cos_hw, sin_hw, in_range, floor,
+    #             touch_wall, span): see SensorModel.__init__
     sector_re,  # (8,) e^{i k 45 deg}
     sector_im,
     left_re,  # (8,) e^{-i(k 45 deg + hw)}
@@ -74,12 +73,9 @@ def sense_batch(
     """Readings of every robot of a batch; returns the number of touching pairs."""
     side, radius, reach2, touch2 = geometry[0], geometry[1], geometry[2], geometry[3]
     cos_hw, sin_hw = geometry[4], geometry[5]
-    # sectors either side of the bearing's that a disc apart from the observer may
-    # reach: centres 45 deg apart, the bearing <= 22.5 deg off its sector's
-    hw = math.atan2(sin_hw, cos_hw)
-    span = math.floor((hw + math.radians(30.0) + math.radians(22.5)) / _SECTOR_WIDTH + 1e-6)
-    apart2 = 4.0 * radius * radius
     in_range_max, floor, touch_wall = geometry[6], geometry[7], geometry[8]
+    span = int(geometry[9])  # sectors either side of the bearing's to test
+    apart2 = 4.0 * radius * radius
     key_high = ~key_low
     r2 = radius * radius
     rows = xy.shape[0]

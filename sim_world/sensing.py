@@ -120,6 +120,10 @@ class SensorModel:
                 range_max + radius,  # in range, from the observer's centre
                 range_min if clamp_below_min else 0.0,
                 radius + touch_margin,  # touching a wall
+                # sectors either side of the bearing's that a disc apart from the
+                # observer (asin(R / D) <= 30 deg) may reach: centres 45 deg apart,
+                # the bearing at most 22.5 deg off its nearest sector's centre
+                math.floor((half_width + math.radians(52.5)) / (TWO_PI / SECTORS) + 1e-6),
             ]
         )
         sector = _SECTOR_UNITS

@@ -125,11 +125,10 @@ class CommandCollector:
             return
         slot = self._slots[robot]
         if writer is not None:
-            if slot.writer is not None and writer != slot.writer:
-                if now - slot.writer_heard < DUPLICATE_WINDOW:
-                    self.duplicated.add(robot)
-                    return
-                slot.writer = writer
+            rival = slot.writer is not None and writer != slot.writer
+            if rival and now - slot.writer_heard < DUPLICATE_WINDOW:
+                self.duplicated.add(robot)
+                return
             slot.writer, slot.writer_heard = writer, now
         if not slot.present:
             slot.present = True
