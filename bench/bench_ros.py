@@ -8,7 +8,11 @@ and the bare echo of the same topics, messages and QoS (bench/ros_echo.py),
 one after the other in the same invocation (``--repeat R`` alternates R runs
 of each and keeps the best of each, the machine being shared), and prints ticks per second,
 simulated seconds per wall second, the swarm's share of the echo's rate, and
-the peak memory (VmHWM) per controller process. Start-up (process launch and
+the peak memory (VmHWM) per controller process. It also runs the echo with
+its robots keeping sim time (``ros_echo.py robots --clock``: each takes
+/clock every tick, as every controller must with ``use_sim_time``) and
+prints that echo's share of the bare one: the most any controller with a
+sim-time clock can reach, whatever it computes. Start-up (process launch and
 discovery) is excluded from the rates. It re-runs itself in a private network
 namespace when not in one.
 """
@@ -63,15 +67,16 @@ def run_swarm(robots: int, hosted: bool, duration: float, work: Path) -> dict:
     return {"ticks_per_s": rate, "memory_mb": memory, "faults": summary["faults"]}
 
 
-def run_echo(robots: int, hosted: bool, ticks: int, work: Path) -> dict:
-    """The bare echo with the same layout; its rate."""
-    out = work / f"echo_{robots}_{'hosted' if hosted else 'procs'}"
+def run_echo(robots: int, hosted: bool, ticks: int, work: Path, clock: bool = False) -> dict:
+    """The bare echo with the same layout (`clock`: its robots keep sim time); its rate."""
+    out = work / f"echo_{robots}_{'hosted' if hosted else 'procs'}{'_clock' if clock else ''}"
     out.mkdir(parents=True)
     group = processes.Group(out, processes.child_environment())
     echo = [sys.executable, str(ROOT / "bench" / "ros_echo.py")]
     groups = [list(range(robots))] if hosted else [[i] for i in range(robots)]
     for ids in groups:
-        group.start(f"robots_{ids[0]}", [*echo, "robots", "--ids", f"{ids[0]}-{ids[-1]}"])
+        argv = [*echo, "robots", "--ids", f"{ids[0]}-{ids[-1]}"] + (["--clock"] if clock else [])
+        group.start(f"robots_{ids[0]}", argv)
     group.start("world", [*echo, "world", "--robots", str(robots), "--ticks", str(ticks)])
     code = group.wait("world", timeout=600)
     group.stop_all(10.0)
@@ -105,14 +110,21 @@ def main() -> None:
         for robots in options.robots:
             for layout in options.layouts:
                 hosted = layout == "hosted"
-                reals, echoes = [], []
-                for repeat in range(options.repeat):  # alternate, so both see the same load
+                reals, echoes, clocked = [], [], []
+                ticks = round(options.duration / DT)
+                for repeat in range(options.repeat):  # alternate, so all see the same load
                     work = Path(tmp) / str(repeat)
                     reals.append(run_swarm(robots, hosted, options.duration, work))
-                    echoes.append(run_echo(robots, hosted, round(options.duration / DT), work))
+                    echoes.append(run_echo(robots, hosted, ticks, work))
+                    clocked.append(run_echo(robots, hosted, ticks, work, clock=True))
                 real = max(reals, key=lambda r: r["ticks_per_s"])
-                echo = max(e["ticks_per_s"] for e in echoes)
-                row = {"robots": robots, "layout": layout, **real, "echo_ticks_per_s": echo}
+                row = {
+                    "robots": robots,
+                    "layout": layout,
+                    **real,
+                    "echo_ticks_per_s": max(e["ticks_per_s"] for e in echoes),
+                    "echo_clock_ticks_per_s": max(e["ticks_per_s"] for e in clocked),
+                }
                 rows.append(row)
                 _print_row(row)
     print("load after:", Path("/proc/loadavg").read_text().strip())
@@ -122,11 +134,13 @@ def main() -> None:
 
 def _print_row(row: dict) -> None:
     rate, echo = row["ticks_per_s"], row["echo_ticks_per_s"]
+    clocked = row["echo_clock_ticks_per_s"]
     memory = row["memory_mb"]
     per = sum(memory) / len(memory) if memory else float("nan")
     print(
         f"N={row['robots']:3d} {row['layout']:6s} swarm {rate:7.1f} ticks/s = {rate * DT:6.1f}x "
         f"real time | echo {echo:7.1f} ticks/s | swarm/echo {rate / echo:5.0%} | "
+        f"echo with /clock {clocked:7.1f} ticks/s = {clocked / echo:5.0%} of echo | "
         f"controller memory {per:6.1f} MB/process ({len(memory)} processes) | "
         f"faults {row['faults'] or 'none'}",
         flush=True,

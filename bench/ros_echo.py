@@ -1,7 +1,7 @@
 """A bare rclpy lockstep echo with the swarm's topics, messages and QoS: the ceiling.
 
 ``python bench/ros_echo.py world --robots N --ticks T``  and
-``python bench/ros_echo.py robots --ids 0-15``
+``python bench/ros_echo.py robots --ids 0-15 [--clock]``
 
 The world publishes one RobotObservation per robot per tick (plus /clock and
 a WorldEvents, as the arena does) and waits for every robot's RobotCommand
@@ -19,6 +19,7 @@ import time
 import numpy as np
 import rclpy
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import RobotCommand, RobotObservation, WorldEvents
 
@@ -104,13 +105,20 @@ def run_world(robots: int, ticks: int) -> None:
     )
 
 
-def run_robots(ids: list[int]) -> None:
-    """Echo every observation of the robots `ids` with a command of the same tick."""
+def run_robots(ids: list[int], sim_time: bool) -> None:
+    """Echo every observation of the robots `ids` with a command of the same tick.
+
+    `sim_time`: the nodes run with ``use_sim_time`` (each subscribes to /clock).
+    """
     stop = runtime.StopFlag().install()
     executor = runtime.make_executor()
     nodes = []
     for robot in ids:
-        node = Node("echo_robot", namespace=topics.namespace(robot))
+        node = Node(
+            "echo_robot",
+            namespace=topics.namespace(robot),
+            parameter_overrides=[Parameter("use_sim_time", value=sim_time)],
+        )
         pub = node.create_publisher(RobotCommand, "command", topics.LOCKSTEP)
         reply = RobotCommand(robot_id=robot, led_state=1)
 
@@ -134,7 +142,7 @@ def main() -> None:
         run_world(robots, ticks)
         rclpy.shutdown()
     else:
-        run_robots(parse_ids(own[own.index("--ids") + 1]))
+        run_robots(parse_ids(own[own.index("--ids") + 1]), "--clock" in own)
 
 
 if __name__ == "__main__":

@@ -152,3 +152,14 @@ def test_observation_message_type() -> None:
     msg = world_side.observation_message(_observation(1), 0, 0, GEOMETRY)
     assert isinstance(msg, RobotObservation)
     assert msg.scan.angle_increment == pytest.approx(math.pi / 4)
+
+
+def test_a_tick_of_messages_converts_to_the_batch_of_their_rows() -> None:
+    world = _observation(4)
+    msgs = [_through_cdr(world_side.observation_message(world, r, r, GEOMETRY)) for r in range(4)]
+    batch = robot_side.observations_from_messages(msgs, DT)
+    assert batch.tick == world.tick and batch.time == world.time
+    for name in ("ranges", "kinds", "neighbour_heading", "neighbour_state", "pose", "carrying"):
+        got, want = getattr(batch, name), getattr(world, name)
+        assert got.shape == want.shape and got.dtype == want.dtype, name
+        np.testing.assert_array_equal(got, want, err_msg=name)

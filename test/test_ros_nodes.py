@@ -126,3 +126,37 @@ def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
         assert names <= set(node._parameters)
     finally:
         node.destroy_node()
+
+
+@pytest.mark.parametrize("ros_args", [[]], indirect=True)
+def test_hosted_robots_share_one_clock_subscription_and_all_follow_the_clock(ros_args) -> None:
+    from rclpy.node import Node
+    from rosgraph_msgs.msg import Clock
+
+    from sim_world.ros import runtime, topics
+    from sim_world.ros.conversions import stamp
+    from swarm_rl.ros.controller import _options, build
+
+    _, options = _options(["--robots", "0-3"])
+    nodes = build(options)
+    world = Node("clock_source")
+    pub = world.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
+    executor = runtime.make_executor()
+    for node in [*nodes, world]:
+        executor.add_node(node)
+    try:
+        assert all(n.get_parameter("use_sim_time").value is True for n in nodes)
+        deadline = time.monotonic() + 20
+        times = []
+        while time.monotonic() < deadline:
+            pub.publish(Clock(clock=stamp(12.5)))
+            executor.spin_once(timeout_sec=0.05)
+            times = [n.get_clock().now().nanoseconds for n in nodes]
+            if times == [12_500_000_000] * 4:
+                break
+        assert times == [12_500_000_000] * 4
+        assert world.count_subscribers(topics.CLOCK) == 1
+    finally:
+        for node in [*nodes, world]:
+            node.destroy_node()
+        executor.shutdown(timeout_sec=1.0)

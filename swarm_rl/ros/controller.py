@@ -227,6 +227,7 @@ def build(options: Any) -> list[ControllerNode]:
             robot, options.seed, config, node_settings, options.arena, options.world_config,
             ns, own_brain=not batch,
         ))  # fmt: skip
+    share_clock(nodes)
     if batch:
         first = nodes[0]
         span = f"{hosted[0]}-{hosted[-1]}"
@@ -238,6 +239,31 @@ def build(options: Any) -> list[ControllerNode]:
         for row, node in enumerate(nodes):
             node.shared, shared.nodes[row] = shared, node
     return nodes
+
+
+def share_clock(nodes: list[Node]) -> None:
+    """Let the first node's /clock subscription drive the clocks of all `nodes`.
+
+    Each rclpy node with ``use_sim_time`` subscribes to /clock on its own, so a
+    process hosting N robots would take N copies of every tick's clock
+    message (and the arena would write each tick's clock to N readers there).
+    The other nodes keep ``use_sim_time`` true and their clocks still follow
+    /clock, through the first node's time source (rclpy's `TimeSource`
+    drives every clock attached to it); only their own subscriptions go.
+    Changing ``use_sim_time`` on a node later makes its own time source
+    subscribe again as usual.
+    """
+    if len(nodes) < 2:
+        return
+    # rclpy keeps a node's time source private; this is its documented job
+    # (attach_clock), reached through the node that owns it
+    source = nodes[0]._time_source
+    for node in nodes[1:]:
+        own = node._time_source
+        if own._clock_sub is not None:
+            node.destroy_subscription(own._clock_sub)
+            own._clock_sub = None
+        source.attach_clock(node.get_clock())
 
 
 def main(args: list[str] | None = None) -> None:

@@ -29,17 +29,27 @@ def observation_from_message(msg: RobotObservation, dt: float) -> Observation:
     `dt` is the control period, s: the observation's time is ``tick * dt``
     exactly, as the world computes it (the header stamp is rounded to ns).
     """
+    return observations_from_messages([msg], dt)
+
+
+def observations_from_messages(msgs: list[RobotObservation], dt: float) -> Observation:
+    """RobotObservations of one tick as one batch `Observation`, a row per message in order.
+
+    The tick (and time) is the first message's; `dt` as for
+    `observation_from_message`.
+    """
+    first = msgs[0]
     return Observation(
-        tick=int(msg.tick),
-        time=int(msg.tick) * dt,
-        ranges=np.asarray(msg.scan.ranges, dtype=np.float32).astype(float).reshape(1, 8),
-        kinds=np.asarray(msg.kind, dtype=np.uint8).reshape(1, 8),
-        neighbour_heading=np.asarray(msg.neighbour_heading, dtype=np.float32)
-        .astype(float)
-        .reshape(1, 8),
-        neighbour_state=np.asarray(msg.neighbour_state, dtype=np.uint8).reshape(1, 8),
-        pose=np.array([[msg.pose.x, msg.pose.y, msg.pose.theta]], dtype=float),
-        carrying=np.array([msg.carrying], dtype=bool),
+        tick=int(first.tick),
+        time=int(first.tick) * dt,
+        ranges=np.array([m.scan.ranges for m in msgs], dtype=np.float32).astype(float),
+        kinds=np.array([m.kind for m in msgs], dtype=np.uint8),
+        neighbour_heading=np.array([m.neighbour_heading for m in msgs], dtype=np.float32).astype(
+            float
+        ),
+        neighbour_state=np.array([m.neighbour_state for m in msgs], dtype=np.uint8),
+        pose=np.array([[m.pose.x, m.pose.y, m.pose.theta] for m in msgs], dtype=float),
+        carrying=np.array([m.carrying for m in msgs], dtype=bool),
     )
 
 

@@ -15,30 +15,17 @@ incomplete tick k is dropped and the batch starts on k+1.
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import os
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from swarm_msgs.msg import RobotObservation
 
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
+from swarm_rl.ros.conversions import command_message, decision_message, observations_from_messages
 
 log = logging.getLogger("controller")
-
-
-def stack(observations: list[Any]) -> Any:
-    """Batch-of-one `Observation`s of one tick as one batch (rows in list order)."""
-    first = observations[0]
-    arrays = {
-        f.name: np.concatenate([getattr(o, f.name) for o in observations])
-        for f in dataclasses.fields(first)
-        if f.name not in ("tick", "time")
-    }
-    return dataclasses.replace(first, **arrays)
 
 
 class SharedBrain:
@@ -77,7 +64,7 @@ class SharedBrain:
             return
         msgs = [self.pending[robot] for robot in self.ids]
         self.pending = {}
-        command = self.brain.act(stack([observation_from_message(m, self.dt) for m in msgs]))
+        command = self.brain.act(observations_from_messages(msgs, self.dt))
         for row, (node, msg) in enumerate(zip(self.nodes, msgs, strict=True)):
             node.publish_answer(command_message(command, row, self.ids[row], msg, node.reply))
         if self.brain.decisions is not None:
