@@ -12,7 +12,10 @@ the peak memory (VmHWM) per controller process. It also runs the echo with
 its robots keeping sim time (``ros_echo.py robots --clock``: each takes
 /clock every tick, as every controller must with ``use_sim_time``) and
 prints that echo's share of the bare one: the most any controller with a
-sim-time clock can reach, whatever it computes. Start-up (process launch and
+sim-time clock can reach, whatever it computes. Last, the CPU time of the
+robot core's `act` per robot and tick as the controllers log it at exit,
+next to the same `act` (batches of one, N brains) timed alone in one warm
+process. Start-up (process launch and
 discovery) is excluded from the rates. It re-runs itself in a private network
 namespace when not in one.
 """
@@ -64,7 +67,67 @@ def run_swarm(robots: int, hosted: bool, duration: float, work: Path) -> dict:
     group.stop_all(10.0)
     summary = json.loads((out / "arena_summary.json").read_text())
     rate = summary["ticks"] / summary["wall_seconds"]
-    return {"ticks_per_s": rate, "memory_mb": memory, "faults": summary["faults"]}
+    thinking = _thinking(out)
+    return {"ticks_per_s": rate, "memory_mb": memory, "faults": summary["faults"], **thinking}
+
+
+def _thinking(logs: Path) -> dict:
+    """Each controller's `act` CPU time per tick, from the line it logs at exit (mean, us)."""
+    pattern = re.compile(r"thinking took ([\d.]+) us CPU per tick over (\d+) ticks")
+    found = [pattern.search(p.read_text()) for p in logs.glob("controller_*.log")]
+    means = [float(m.group(1)) for m in found if m]
+    return {"act_us_per_tick": sum(means) / len(means) if means else float("nan")}
+
+
+_COMMAND = ("linear", "angular", "led")
+
+
+def core_alone(robots: int, ticks: int = 600) -> float:
+    """`act` of a batch of one, us CPU per tick, with `robots` such brains in one warm process.
+
+    The same robot core and observations as in the swarm's controllers (a
+    world of `robots` robots, one brain per robot), timed over a replay of
+    recorded observations, without ROS: the figure to hold the controllers'
+    logged `act` time against.
+    """
+    import numpy as np
+
+    from sim_world import World, load_world_config
+    from sim_world.types import Command
+    from swarm_rl.config import load_robot_config
+    from swarm_rl.robot import ArenaGeometry, RobotBatch
+
+    world_config = load_world_config(arena="arena1")
+    geometry = ArenaGeometry.from_arena(world_config.arena)
+    config = load_robot_config()  # the controllers' (the swarm runs modular, learning)
+
+    def brains() -> list:
+        return [RobotBatch(config, geometry, [1], [i]) for i in range(robots)]
+
+    def row(obs, i: int):
+        rows = {k: getattr(obs, k)[i : i + 1] for k in ("kinds", "neighbour_state", "pose")}
+        return type(obs)(
+            tick=obs.tick, time=obs.time, carrying=obs.carrying[i : i + 1],
+            ranges=obs.ranges[i : i + 1].astype(np.float32).astype(float),
+            neighbour_heading=obs.neighbour_heading[i : i + 1].astype(np.float32).astype(float),
+            **rows,
+        )  # fmt: skip
+
+    world, live = World(world_config, robots), brains()
+    obs, _ = world.reset(seed=1)
+    recorded = []
+    for _ in range(ticks):
+        rows = [row(obs, i) for i in range(robots)]
+        recorded.append(rows)
+        commands = [b.act(r) for b, r in zip(live, rows, strict=True)]
+        joined = [np.concatenate([getattr(c, f) for c in commands]) for f in _COMMAND]
+        obs, _ = world.step(Command(*joined))
+    fresh = brains()
+    start = time.process_time()
+    for rows in recorded:
+        for brain, r in zip(fresh, rows, strict=True):
+            brain.act(r)
+    return (time.process_time() - start) / (ticks * robots) * 1e6
 
 
 def run_echo(robots: int, hosted: bool, ticks: int, work: Path, clock: bool = False) -> dict:
@@ -108,6 +171,7 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for robots in options.robots:
+            alone = core_alone(robots)
             for layout in options.layouts:
                 hosted = layout == "hosted"
                 reals, echoes, clocked = [], [], []
@@ -124,6 +188,7 @@ def main() -> None:
                     **real,
                     "echo_ticks_per_s": max(e["ticks_per_s"] for e in echoes),
                     "echo_clock_ticks_per_s": max(e["ticks_per_s"] for e in clocked),
+                    "act_alone_us": alone,
                 }
                 rows.append(row)
                 _print_row(row)
@@ -135,12 +200,16 @@ def main() -> None:
 def _print_row(row: dict) -> None:
     rate, echo = row["ticks_per_s"], row["echo_ticks_per_s"]
     clocked = row["echo_clock_ticks_per_s"]
+    # the controllers log act per tick of their brain: one robot, or all N hosted
+    act = row["act_us_per_tick"] / (row["robots"] if row["layout"] == "hosted" else 1)
     memory = row["memory_mb"]
     per = sum(memory) / len(memory) if memory else float("nan")
     print(
         f"N={row['robots']:3d} {row['layout']:6s} swarm {rate:7.1f} ticks/s = {rate * DT:6.1f}x "
         f"real time | echo {echo:7.1f} ticks/s | swarm/echo {rate / echo:5.0%} | "
         f"echo with /clock {clocked:7.1f} ticks/s = {clocked / echo:5.0%} of echo | "
+        f"act {act:5.1f} us per robot-tick in the controllers, "
+        f"{row['act_alone_us']:4.1f} us alone | "
         f"controller memory {per:6.1f} MB/process ({len(memory)} processes) | "
         f"faults {row['faults'] or 'none'}",
         flush=True,

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -71,6 +72,16 @@ def test_launcher_runs_the_swarm_and_prints_a_summary(per_process) -> None:
     assert figures["delivered"] == arena["delivered_total"]
     assert f"delivered  {figures['delivered']} pucks" in printed
     assert "/robot_3/decision" in printed
+    for i in range(ROBOTS):  # each controller's act time, as bench/bench_ros.py reads it
+        assert _thinking(out / "logs" / f"controller_{i}.log", f"robot {i}") == arena["ticks"]
+
+
+def _thinking(log: Path, who: str) -> int:
+    """The ticks a controller's exit line says it thought for (its mean time must be > 0)."""
+    pattern = rf"{who}: thinking took ([\d.]+) us CPU per tick over (\d+) ticks"
+    line = re.search(pattern, log.read_text())
+    assert line and float(line.group(1)) > 0, log.read_text()
+    return int(line.group(2))
 
 
 def test_ros_run_equals_in_process_run(per_process, tmp_path: Path) -> None:
@@ -89,6 +100,8 @@ def test_hosted_run_equals_in_process_run(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stdout + done.stderr
     logs = {p.name for p in (tmp_path / "run" / "logs").iterdir()}
     assert logs == {"arena.log", "controller_0-3.log", "recorder.log"}
+    ticks = round(DURATION / 0.1)
+    assert _thinking(tmp_path / "run" / "logs" / "controller_0-3.log", "robots 0-3") == ticks
     run = read_run(tmp_path / "run", robots=ROBOTS)
     poses, delivered = in_process(tmp_path, _env(), "--as-messages")
     np.testing.assert_array_equal(run.pose, poses)

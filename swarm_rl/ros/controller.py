@@ -25,6 +25,7 @@ from __future__ import annotations
 import logging
 import os
 import secrets
+import time
 from pathlib import Path
 from typing import Any
 
@@ -41,6 +42,7 @@ from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
 from swarm_rl.ros.hosted import SharedBrain
+from swarm_rl.ros.thinking import Thinking
 
 log = logging.getLogger("controller")
 
@@ -102,6 +104,7 @@ class ControllerNode(Node):
         self.reply = RobotCommand(sender=secrets.randbits(63) | 1)
         self.stale = 0
         self.next_save = self.settings.save_period
+        self.thinking = Thinking()
 
     def _declare(self, name: str, default: Any, description: str) -> Any:
         descriptor = ParameterDescriptor(description=description, read_only=True)
@@ -131,14 +134,17 @@ class ControllerNode(Node):
         if msg.robot_id != self.robot:
             log.warning("robot %d: observation for robot %d ignored", self.robot, msg.robot_id)
             return
-        time = msg.tick * self.dt
-        if self.settings.save_period and time >= self.next_save:
-            self.next_save = time + self.settings.save_period
+        sim_time = msg.tick * self.dt
+        if self.settings.save_period and sim_time >= self.next_save:
+            self.next_save = sim_time + self.settings.save_period
             self.save()  # the state before this tick: what a restart resumes from
         if self.shared is not None:
             self.shared.offer(self.robot, msg)
             return
-        command = self.brain.act(observation_from_message(msg, self.dt))
+        observation = observation_from_message(msg, self.dt)
+        start = time.thread_time()
+        command = self.brain.act(observation)
+        self.thinking.add(time.thread_time() - start)
         self.publish_answer(command_message(command, 0, self.robot, msg, self.reply))
         if self.brain.decisions is not None:
             for record in self.brain.decisions.records():
@@ -284,9 +290,14 @@ def main(args: list[str] | None = None) -> None:
     try:
         runtime.spin(executor, stop)
     finally:
+        shared = nodes[0].shared
         for node in nodes:
+            if shared is None:
+                node.thinking.report(f"robot {node.robot}")
             node.save()
             node.destroy_node()
+        if shared is not None:
+            shared.thinking.report(f"robots {shared.ids[0]}-{shared.ids[-1]}")
         runtime.finish(executor)
 
 

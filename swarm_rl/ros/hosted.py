@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import logging
 import os
+import time
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +25,7 @@ from swarm_msgs.msg import RobotObservation
 
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.ros.conversions import command_message, decision_message, observations_from_messages
+from swarm_rl.ros.thinking import Thinking
 
 log = logging.getLogger("controller")
 
@@ -46,6 +48,7 @@ class SharedBrain:
         self.nodes: list[Any] = [None] * len(ids)
         self.pending: dict[int, RobotObservation] = {}
         self.tick = -1
+        self.thinking = Thinking()
         if policy_in:
             self.brain.load(policy_in)
             log.info("robots %s: learner state loaded from %s", ids, policy_in)
@@ -64,7 +67,10 @@ class SharedBrain:
             return
         msgs = [self.pending[robot] for robot in self.ids]
         self.pending = {}
-        command = self.brain.act(observations_from_messages(msgs, self.dt))
+        observation = observations_from_messages(msgs, self.dt)
+        start = time.thread_time()
+        command = self.brain.act(observation)
+        self.thinking.add(time.thread_time() - start)
         for row, (node, msg) in enumerate(zip(self.nodes, msgs, strict=True)):
             node.publish_answer(command_message(command, row, self.ids[row], msg, node.reply))
         if self.brain.decisions is not None:
