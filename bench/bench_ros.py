@@ -79,9 +79,6 @@ def _thinking(logs: Path) -> dict:
     return {"act_us_per_tick": sum(means) / len(means) if means else float("nan")}
 
 
-_COMMAND = ("linear", "angular", "led")
-
-
 def core_alone(robots: int, ticks: int = 600) -> float:
     """`act` of a batch of one, us CPU per tick, with `robots` such brains in one warm process.
 
@@ -90,8 +87,7 @@ def core_alone(robots: int, ticks: int = 600) -> float:
     recorded observations, without ROS: the figure to hold the controllers'
     logged `act` time against.
     """
-    import numpy as np
-
+    from launch_scripts.inprocess import as_messages
     from sim_world import World, load_world_config
     from sim_world.types import Command
     from swarm_rl.config import load_robot_config
@@ -104,24 +100,16 @@ def core_alone(robots: int, ticks: int = 600) -> float:
     def brains() -> list:
         return [RobotBatch(config, geometry, [1], [i]) for i in range(robots)]
 
-    def row(obs, i: int):
-        rows = {k: getattr(obs, k)[i : i + 1] for k in ("kinds", "neighbour_state", "pose")}
-        return type(obs)(
-            tick=obs.tick, time=obs.time, carrying=obs.carrying[i : i + 1],
-            ranges=obs.ranges[i : i + 1].astype(np.float32).astype(float),
-            neighbour_heading=obs.neighbour_heading[i : i + 1].astype(np.float32).astype(float),
-            **rows,
-        )  # fmt: skip
-
     world, live = World(world_config, robots), brains()
     obs, _ = world.reset(seed=1)
     recorded = []
     for _ in range(ticks):
-        rows = [row(obs, i) for i in range(robots)]
+        rounded = as_messages(obs)  # what the controllers read from their messages
+        rows = [rounded.select(slice(i, i + 1)) for i in range(robots)]
         recorded.append(rows)
-        commands = [b.act(r) for b, r in zip(live, rows, strict=True)]
-        joined = [np.concatenate([getattr(c, f) for c in commands]) for f in _COMMAND]
-        obs, _ = world.step(Command(*joined))
+        obs, _ = world.step(
+            Command.concatenate([b.act(r) for b, r in zip(live, rows, strict=True)])
+        )
     fresh = brains()
     start = time.process_time()
     for rows in recorded:

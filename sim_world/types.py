@@ -6,7 +6,7 @@ world-major (row ``w * robots + i`` is robot i of world w), written B below.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal, NamedTuple
 
 import numpy as np
@@ -69,6 +69,18 @@ class Observation:
     carrying: np.ndarray
     """(B,) bool: the robot carries a puck."""
 
+    def select(self, rows: slice | np.ndarray) -> Observation:
+        """The observation of `rows` only (same tick and time)."""
+        return replace(
+            self,
+            ranges=self.ranges[rows],
+            kinds=self.kinds[rows],
+            neighbour_heading=self.neighbour_heading[rows],
+            neighbour_state=self.neighbour_state[rows],
+            pose=self.pose[rows],
+            carrying=self.carrying[rows],
+        )
+
 
 @dataclass(frozen=True)
 class Command:
@@ -88,6 +100,15 @@ class Command:
     def zeros(cls, rows: int) -> Command:
         """A command that stops `rows` robots with their LEDs off."""
         return cls(np.zeros(rows), np.zeros(rows), np.zeros(rows, dtype=np.uint8))
+
+    @classmethod
+    def concatenate(cls, commands: list[Command]) -> Command:
+        """The rows of `commands`, one after the other."""
+        return cls(
+            linear=np.concatenate([c.linear for c in commands]),
+            angular=np.concatenate([c.angular for c in commands]),
+            led=np.concatenate([c.led for c in commands]),
+        )
 
 
 class Event(NamedTuple):

@@ -23,7 +23,6 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import replace
 
 import numpy as np
 
@@ -99,11 +98,8 @@ class Swarms:
         """One tick of every robot; the commands in row order."""
         if len(self.parts) == 1:
             return self.parts[0][1].act(observation)
-        commands = [batch.act(_rows(observation, rows)) for rows, batch in self.parts]
-        return Command(
-            linear=np.concatenate([c.linear for c in commands]),
-            angular=np.concatenate([c.angular for c in commands]),
-            led=np.concatenate([c.led for c in commands]),
+        return Command.concatenate(
+            [batch.act(observation.select(rows)) for rows, batch in self.parts]
         )
 
     def stop_learning(self) -> None:
@@ -122,18 +118,6 @@ class Swarms:
         for rows, batch in self.parts:
             out += [learner_memory(batch)] * ((rows.stop - rows.start) // self.robots)
         return out
-
-
-def _rows(observation: Observation, rows: slice) -> Observation:
-    return replace(
-        observation,
-        ranges=observation.ranges[rows],
-        kinds=observation.kinds[rows],
-        neighbour_heading=observation.neighbour_heading[rows],
-        neighbour_state=observation.neighbour_state[rows],
-        pose=observation.pose[rows],
-        carrying=observation.carrying[rows],
-    )
 
 
 def _phase(
