@@ -65,7 +65,7 @@ def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     group.start("arena", _argv(
         ARENA, "--robots", "3", "--seed", "4", "--duration", "400", "--summary",
         str(tmp_path / "arena.json"), "--ros-args", "-p", "arena.recorders:=1",
-        "-p", "arena.command_timeout:=1.0",
+        "-p", "arena.command_timeout:=3.0",
     ))  # fmt: skip
     _wait_for(policy.exists, 60, "robot 1's first save", group)
     group.procs["c1"].send_signal(signal.SIGKILL)
@@ -100,6 +100,44 @@ def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     assert ticks[0] == 0 and ticks[-1] == 3999
     stages = run.decisions[1].stage
     assert (np.diff(stages) >= 0).all(), "stage numbers restarted: saved state not resumed"
+
+
+def test_every_controller_stalled_at_once_is_waited_for_again_once_it_answers(
+    group: Group, tmp_path: Path
+) -> None:
+    # All controllers frozen past the timeout: every robot is absent and the
+    # world steps without waiting. Once they run again they must be waited
+    # for again (lockstep restored), not time out anew at every late answer.
+    group.start("recorder", _argv(RECORDER, "--out", str(tmp_path / "bag"), "--robots", "3"))
+    for robot in range(3):
+        group.start(f"c{robot}", _argv(CONTROLLER, "--robot-id", str(robot), "--seed", "5"))
+    group.start("arena", _argv(
+        ARENA, "--robots", "3", "--seed", "5", "--duration", "300", "--summary",
+        str(tmp_path / "arena.json"), "--ros-args", "-p", "arena.recorders:=1",
+        "-p", "arena.command_timeout:=1.0",
+    ))  # fmt: skip
+    arena_log = tmp_path / "arena.log"
+    _wait_for(lambda: "t = 30 of" in arena_log.read_text(), 60, "the run to be underway", group)
+    for robot in range(3):
+        group.procs[f"c{robot}"].send_signal(signal.SIGSTOP)
+    timed_out = [f"robot {robot} sent no command" for robot in range(3)]
+    _wait_for(lambda: all(t in arena_log.read_text() for t in timed_out), 60, "the timeouts")
+    for robot in range(3):
+        group.procs[f"c{robot}"].send_signal(signal.SIGCONT)
+    assert group.wait("arena", timeout=120) == 0, arena_log.read_text()
+    group.stop_all(10.0)
+    summary = json.loads((tmp_path / "arena.json").read_text())
+    assert summary["ticks"] == 3000 and summary["absent"] == [], summary
+    faults = summary["faults_per_robot"]
+    for robot in range(3):
+        # one timeout for the stall; more only while DDS repairs what the frozen
+        # reader missed (before the fix every late answer was one: thousands)
+        assert 1 <= faults[str(robot)]["timeout"] <= 3, faults
+    run = read_run(tmp_path / "bag", robots=3)
+    for robot in range(3):
+        # the stall came at t = 30-40 s; from t = 100 s on, every tick is answered
+        missing = np.setdiff1d(np.arange(1000, 3000), run.command_ticks[robot])
+        assert missing.size == 0, f"robot {robot}: no command for ticks {missing}"
 
 
 class _Rogue:

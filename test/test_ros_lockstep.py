@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import functools
 import math
+import time
+import types
 
 import numpy as np
 import pytest
@@ -75,11 +78,38 @@ def test_absent_robot_rejoins_with_any_command() -> None:
     c.begin(1, now=6.0)
     c.offer(1, _msg(1, 0), 6.0)  # a late answer to tick 0: counted, but it is back
     assert c.absent() == [] and c.counts[(1, lockstep.LATE)] == 1
-    assert c.waiting_for() == [0, 1]
+    assert c.waiting_for() == [0]  # waited for from the next tick on
     c.offer(0, _msg(0, 1), 6.1)
     c.offer(1, _msg(1, 1, linear=0.05), 6.1)
     linear, _, _ = c.take(6.1)
-    assert linear[1] == 0.05
+    assert linear[1] == 0.05  # an answer to the tick it rejoined in is used
+
+
+def test_robots_rejoining_as_the_world_steps_are_waited_for_at_the_next_tick() -> None:
+    # Every controller stalled once: nobody is waited for, the world steps at
+    # once, and their late answers come in between ready() and take(). They
+    # must not time out there (there was no deadline for them), or they are
+    # absent again at once and the swarm runs uncontrolled for good.
+    c = _collector(robots=2)
+    c.begin(0, now=0.0)
+    c.take(5.0)
+    assert c.absent() == [0, 1] and c.counts[(0, lockstep.TIMEOUT)] == 1
+    c.begin(1, now=5.0)
+    assert c.ready(5.0)
+    c.offer(0, _msg(0, 0), 5.0)
+    c.offer(1, _msg(1, 0), 5.0)
+    c.take(5.0)
+    assert c.absent() == []
+    assert c.counts[(0, lockstep.TIMEOUT)] == 1 and c.counts[(1, lockstep.TIMEOUT)] == 1
+    assert c.counts[(0, lockstep.ABSENT)] == 1 and c.counts[(1, lockstep.ABSENT)] == 1
+    c.begin(2, now=5.01)
+    assert not c.ready(5.01) and c.waiting_for() == [0, 1]
+    c.offer(0, _msg(0, 2), 5.02)
+    c.offer(1, _msg(1, 2, linear=0.05), 5.02)
+    assert c.ready(5.02)
+    linear, _, _ = c.take(5.02)
+    np.testing.assert_array_equal(linear, [0.1, 0.05])
+    assert c.counts[(0, lockstep.TIMEOUT)] == 1 and c.counts[(1, lockstep.TIMEOUT)] == 1
 
 
 def test_wrong_tick_and_malformed_commands_are_counted_and_replaced_by_zero() -> None:
@@ -148,3 +178,32 @@ def test_two_writers_at_once_are_a_duplicate_and_a_later_writer_takes_over() -> 
     clean.begin(1, now=3.0)
     clean.offer(0, _msg(0, 1, 0.2), 3.0, writer=b"new")
     assert clean.duplicated == set() and clean.take(3.0)[0][0] == 0.2
+
+
+class _QueuedExecutor:
+    """Stands in for the arena's executor: each spin_once hands over one queued command."""
+
+    def __init__(self, collector: CommandCollector, queued: list[tuple[int, RobotCommand]]):
+        self.collector, self.queued = collector, queued
+
+    def spin_once(self, timeout_sec: float) -> None:
+        if self.queued:
+            robot, msg = self.queued.pop(0)
+            self.collector.offer(robot, msg, time.monotonic())
+
+
+def test_answers_queued_while_the_arena_was_held_up_are_no_timeout() -> None:
+    # The arena itself stalled past the deadline (a blocked publish, a busy
+    # machine) while every answer sat in its queue: nobody is late.
+    from sim_world.ros.arena import ArenaNode
+    from sim_world.ros.runtime import StopFlag
+
+    c = CommandCollector(3, LIMITS, timeout=1.0, resend=0.5)
+    c.begin(7, now=time.monotonic() - 5.0)
+    executor = _QueuedExecutor(c, [(i, _msg(i, 7, 0.05 * (i + 1))) for i in range(3)])
+    arena = types.SimpleNamespace(collector=c, obs_pubs=[], drain=None)
+    arena.drain = functools.partial(ArenaNode.drain, arena)
+    ArenaNode.collect(arena, executor, StopFlag(), None)
+    linear, _, _ = c.take(time.monotonic())
+    np.testing.assert_allclose(linear, [0.05, 0.1, 0.15])
+    assert c.counts == {} and c.absent() == []

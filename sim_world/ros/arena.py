@@ -171,6 +171,11 @@ class ArenaNode(Node):
                 executor.spin_once(timeout_sec=tick_end - now)
                 continue
             if self.collector.ready(now):
+                if self.collector.waiting_for():
+                    # Time is up, but the arena may itself have been held up
+                    # (a publish that blocked, a busy machine): answers already
+                    # queued for it came in time and are no timeout.
+                    self.drain(executor)
                 if self.collector.absent():
                     # Nobody to wait for means no spin below: take in what absent
                     # robots sent, or a swarm whose every controller once stalled
@@ -180,6 +185,13 @@ class ArenaNode(Node):
             for robot in self.collector.to_resend(now):
                 self.obs_pubs[robot].publish(self.messages[robot])
             executor.spin_once(timeout_sec=max(self.collector.next_deadline(now), 1e-3))
+
+    def drain(self, executor: Any) -> None:
+        """Take in the commands already queued, until none is awaited (a bounded number)."""
+        for _ in range(2 * self.collector.robots + 2):
+            if not self.collector.waiting_for():
+                return
+            executor.spin_once(timeout_sec=0.0)
 
     def advance(self, observation: Any) -> tuple[Any, Any]:
         """Step the world with the tick's commands.

@@ -17,7 +17,11 @@ Lockstep protocol (mode ``lockstep``):
    and is marked absent.
 4. The world does not wait for absent robots (they get zero commands, counted
    per tick); any command from an absent robot marks it present again, so a
-   restarted controller rejoins at the next tick.
+   restarted controller rejoins at the next tick: the world waits for it
+   from the next `begin` on, never for the tick it rejoined in (which has
+   no deadline left for it; counting that as a timeout would make it
+   absent again at once, and a swarm whose controllers all once stalled
+   would never be waited for again).
 5. Every command carries its controller's random `sender` number: commands
    for one robot from two senders at once put it in `duplicated` (the arena
    then stops the run); a new sender after a pause takes over.
@@ -91,6 +95,7 @@ class CommandCollector:
         # Kept up to date by begin/offer, so that the arena's wait loop, which
         # asks after every message, costs O(1) per question, not O(N).
         self._waiting: set[int] = set()
+        self._expected: set[int] = set()  # robots present when the tick began
         self._resend_at = np.inf
         self.duplicated: set[int] = set()
         """Robots that two controllers sent commands for at once (see `offer`)."""
@@ -111,7 +116,8 @@ class CommandCollector:
             if not self.realtime:
                 slot.command = None
         if not self.realtime:
-            self._waiting = {i for i, s in enumerate(self._slots) if s.present}
+            self._expected = {i for i, s in enumerate(self._slots) if s.present}
+            self._waiting = set(self._expected)
 
     def offer(self, robot: int, msg, now: float, writer: object = None) -> None:
         """Take robot `robot`'s command message (swarm_msgs/RobotCommand) received at `now`.
@@ -133,8 +139,6 @@ class CommandCollector:
         if not slot.present:
             slot.present = True
             log.info("robot %d is back (command for tick %d)", robot, msg.tick)
-            if not self.realtime and slot.command is None:
-                self._waiting.add(robot)
         if msg.tick > self.tick:
             self.count(robot, DROP_WRONG_TICK)
             return
@@ -175,8 +179,8 @@ class CommandCollector:
     def take(self, now: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The tick's commands as arrays ``(N,)``: linear m/s, angular rad/s, led.
 
-        Missing robots get zeros; they are counted, and in lockstep a present
-        robot that timed out is marked absent.
+        Missing robots get zeros; they are counted, and in lockstep a robot
+        that was waited for and timed out is marked absent.
         """
         linear = np.zeros(self.robots)
         angular = np.zeros(self.robots)
@@ -187,9 +191,9 @@ class CommandCollector:
                 self.count(i, STALE)
                 command = slot.command = None
             if command is None:
-                if self.realtime or not slot.present:
+                if self.realtime or i not in self._expected:
                     self.counts[(i, ABSENT)] += 1
-                elif slot.present:
+                else:
                     self.count(i, TIMEOUT)
                     slot.present = False
                     log.warning("robot %d sent no command for tick %d: now absent", i, self.tick)
