@@ -34,28 +34,10 @@ def methods_side_by_side(arena: str, ticks: int, seed: int = 1):
     return world, robots, obs
 
 
-def split(obs, w: int):
-    rows = slice(w * ROBOTS, (w + 1) * ROBOTS)
-    return type(obs)(
-        tick=obs.tick,
-        time=obs.time,
-        ranges=obs.ranges[rows],
-        kinds=obs.kinds[rows],
-        neighbour_heading=obs.neighbour_heading[rows],
-        neighbour_state=obs.neighbour_state[rows],
-        pose=obs.pose[rows],
-        carrying=obs.carrying[rows],
-    )
-
-
 def step_all(world, robots, obs):
-    commands = [r.act(split(obs, w)) for w, r in enumerate(robots)]
-    joined = Command(
-        linear=np.concatenate([c.linear for c in commands]),
-        angular=np.concatenate([c.angular for c in commands]),
-        led=np.concatenate([c.led for c in commands]),
-    )
-    return world.step(joined)
+    rows = [slice(w * ROBOTS, (w + 1) * ROBOTS) for w in range(len(robots))]
+    commands = [r.act(obs.select(row)) for r, row in zip(robots, rows, strict=True)]
+    return world.step(Command.concatenate(commands))
 
 
 @pytest.mark.parametrize("arena", ["arena1", "arena2", "arena3"])
