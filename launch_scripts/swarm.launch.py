@@ -6,7 +6,9 @@
 Starts the recorder, one controller per robot (namespace ``/robot_<i>``) and
 the arena, which stops after ``duration`` simulated seconds (then stop the
 launch with Ctrl-C; the recorder closes its bag on SIGINT). Needs launch and
-launch_ros (not installable on the development machines, so untested there).
+launch_ros, which the development machines cannot install: there
+``test/test_ros_launch_file.py`` runs the nodes this file describes, without
+launch itself.
 """
 
 from launch import LaunchDescription
