@@ -65,7 +65,9 @@ def test_killed_controller_restarts_from_its_saved_state_and_the_run_goes_on(
     group.start("arena", _argv(
         ARENA, "--robots", "3", "--seed", "4", "--duration", "400", "--summary",
         str(tmp_path / "arena.json"), "--ros-args", "-p", "arena.recorders:=1",
-        "-p", "arena.command_timeout:=3.0",
+        # not below Fast DDS's 3 s heartbeat period: a sample lost at the kill is
+        # repaired only after the writer's next heartbeat, and must not count
+        "-p", "arena.command_timeout:=5.0",
     ))  # fmt: skip
     _wait_for(policy.exists, 60, "robot 1's first save", group)
     group.procs["c1"].send_signal(signal.SIGKILL)
@@ -130,9 +132,10 @@ def test_every_controller_stalled_at_once_is_waited_for_again_once_it_answers(
     assert summary["ticks"] == 3000 and summary["absent"] == [], summary
     faults = summary["faults_per_robot"]
     for robot in range(3):
-        # one timeout for the stall; more only while DDS repairs what the frozen
-        # reader missed (before the fix every late answer was one: thousands)
-        assert 1 <= faults[str(robot)]["timeout"] <= 3, faults
+        # one timeout for the stall; a few more while DDS repairs what the frozen
+        # reader missed (a reliable writer heartbeats every 3 s in Fast DDS);
+        # before the fix, every late answer was one: thousands
+        assert 1 <= faults[str(robot)]["timeout"] <= 5, faults
     run = read_run(tmp_path / "bag", robots=3)
     for robot in range(3):
         # the stall came at t = 30-40 s; from t = 100 s on, every tick is answered

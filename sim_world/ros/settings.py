@@ -25,7 +25,10 @@ class ArenaNodeConfig(Config):
     mode: Literal["lockstep", "realtime"] = "lockstep"
     """lockstep: step when every present robot answered; realtime: tick every dt of wall time."""
     command_timeout: Seconds = 5.0
-    """Wall seconds a robot may take to answer a tick before it gets a zero command."""
+    """Wall seconds a robot may take to answer a tick before it gets a zero command.
+
+    Keep it above 3 s, Fast DDS's heartbeat period: a lost sample of a
+    reliable topic is repaired only after the writer's next heartbeat."""
     resend_period: Seconds = 0.5
     """Wall seconds after which an unanswered observation is published again (lockstep)."""
     startup_timeout: Seconds = 120.0
