@@ -171,7 +171,7 @@ class ArenaNode(Node):
                 executor.spin_once(timeout_sec=tick_end - now)
                 continue
             if self.collector.ready(now):
-                if self.collector.waiting_for():
+                if self.collector.awaiting():
                     # Time is up, but the arena may itself have been held up
                     # (a publish that blocked, a busy machine): answers already
                     # queued for it came in time and are no timeout.
@@ -189,7 +189,7 @@ class ArenaNode(Node):
     def drain(self, executor: Any) -> None:
         """Take in the commands already queued, until none is awaited (a bounded number)."""
         for _ in range(2 * self.collector.robots + 2):
-            if not self.collector.waiting_for():
+            if not self.collector.awaiting():
                 return
             executor.spin_once(timeout_sec=0.0)
 

@@ -155,6 +155,10 @@ class CommandCollector:
             slot.received = now
             self._waiting.discard(robot)
 
+    def awaiting(self) -> bool:
+        """True while a present robot has not answered the current tick (O(1))."""
+        return bool(self._waiting)
+
     def waiting_for(self) -> list[int]:
         """Present robots that have not answered the current tick (lockstep)."""
         return sorted(self._waiting)
