@@ -14,6 +14,8 @@ foraging:
   wall_escape_time: 2.0        # s the escape heading is held
 avoidance:
   action_time: 1.5             # s an avoidance action runs before re-deciding
+  end: time                    # time: after action_time | clear: once no sensor is blocked
+  collision_ends: clear        # C ends: clear (first unblocked tick) | foraging (clear and action over)
   dynamic_window_clearance: 0.1  # m: a sector with nothing nearer is free
 method:
   name: modular                # random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic
@@ -26,10 +28,12 @@ reward:
 ucb:
   rate: 0.1                    # paper: learning rate 0.1
   exploration: 1.0
+  bonus_scale: range           # range (max - min of the rates seen) | std (2 x running std)
 council:
   sigma: 2.0                   # Algorithm 1
   sigma_unit: deg              # deg (literal) | step (45-degree steps)
   credit: executed             # arm each learner updates: executed | vote
+  clear_vote: sector           # a clear learner votes: sector (its own direction) | heading (keep going)
 r_learning:
   alpha: 0.1
   beta: 0.1

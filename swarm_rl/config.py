@@ -72,7 +72,15 @@ class AvoidanceConfig(Config):
     """How a chosen collision-avoidance action is executed."""
 
     action_time: float = Field(1.5, gt=0.0)
-    """Seconds an avoidance action runs before the robot may re-decide."""
+    """Seconds an avoidance action runs before the robot may re-decide (with
+    ``end: clear``, the longest it runs)."""
+    end: Literal["time", "clear"] = "time"
+    """When an avoidance action ends: after ``action_time`` (time), or at the first tick
+    no sensor is blocked, ``action_time`` at most (clear)."""
+    collision_ends: Literal["clear", "foraging"] = "clear"
+    """When a stage's collision time C ends: at the first tick no sensor is blocked
+    (clear), or at the first tick the robot is clear and its action over, so that it
+    forages again (foraging: the rest of the manoeuvre counts in C, not in P)."""
     dynamic_window_clearance: float = Field(0.1, gt=0.0)
     """Dynamic Window: a sector is free when nothing is sensed within this, metres."""
 
@@ -105,7 +113,10 @@ class UCBConfig(Config):
     rate: float = Field(0.1, gt=0.0, le=1.0)
     """Learning rate of the exponentially weighted arm value (paper: 0.1)."""
     exploration: float = Field(1.0, ge=0.0)
-    """Bonus weight c: value + c * range * sqrt(2 ln n / n_a)."""
+    """Bonus weight c: value + c * scale * sqrt(2 ln n / n_a)."""
+    bonus_scale: Literal["range", "std"] = "range"
+    """The bonus's scale: the range (max - min) of the reward rates the robot has seen,
+    or twice their running standard deviation (std: robust to a rare outlier)."""
 
 
 class CouncilConfig(Config):
@@ -117,6 +128,9 @@ class CouncilConfig(Config):
     """Unit of sigma and of the direction differences: deg (literal) or step (45 deg)."""
     credit: Literal["executed", "vote"] = "executed"
     """Which arm each learner updates: the executed action, or its own vote."""
+    clear_vote: Literal["sector", "heading"] = "sector"
+    """What a clear sensor's learner recommends, "its own direction": the sensor's own
+    direction (sector), or the robot's own heading, i.e. keep going (heading)."""
 
 
 class RLearningConfig(Config):

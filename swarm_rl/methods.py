@@ -25,6 +25,7 @@ from .states import FULL_STATES, SENSORS, STATES_PER_SENSOR
 UNIFORMS = 4
 _SHIFTS = 3 * np.arange(SENSORS)  # 8 tie-break offsets of 3 bits each from one draw
 _OWN_DIRECTION = np.arange(SENSORS)[None, :]
+_AHEAD = np.zeros((1, SENSORS), dtype=_OWN_DIRECTION.dtype)  # vectorial action 0: keep going
 
 
 @dataclass(slots=True)
@@ -156,10 +157,13 @@ class ModularMethod(Method):
     def __init__(self, config: RobotConfig, robots: int) -> None:
         super().__init__(config, robots)
         states = STATES_PER_SENSOR[config.method.state]
+        ucb = config.ucb
         self.learner = CTUCB1(
-            robots, SENSORS, states, self.actions, config.ucb.rate, config.ucb.exploration
+            robots, SENSORS, states, self.actions, ucb.rate, ucb.exploration, ucb.bonus_scale
         )
         self.kernel = council.kernel(config.council.sigma, config.council.sigma_unit)
+        # a clear learner's fixed vote: its sensor's own direction, or the robot's heading
+        self.clear_votes = _OWN_DIRECTION if config.council.clear_vote == "sector" else _AHEAD
         self.per_time = not rewards.is_rate(config.reward)
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
@@ -171,7 +175,7 @@ class ModularMethod(Method):
         offsets = (bits[:, None] >> _SHIFTS) & 7
         # a clear sensor's learner recommends its own direction (paper Section 4.1);
         # only the blocked sensors' learners are asked (the others' answers are unused)
-        votes = np.repeat(_OWN_DIRECTION, len(stage.rows), axis=0)
+        votes = np.repeat(self.clear_votes, len(stage.rows), axis=0)
         robot, sensor = stage.block.nonzero()
         if robot.size:
             votes[robot, sensor] = self.learner.choose(

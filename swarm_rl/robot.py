@@ -123,6 +123,8 @@ class RobotBatch:
         fc = config.foraging
         self._dt = fc.control_period
         self._action_ticks = max(1, round(config.avoidance.action_time / self._dt))
+        self._end_when_clear = config.avoidance.end == "clear"
+        self._c_until_free = config.avoidance.collision_ends == "foraging"
         self._escape_ticks = max(1, round(fc.wall_escape_time / self._dt))
         self._turn_limit = np.radians(fc.turn_in_place_deg)
         self._radius = fc.collision_radius
@@ -237,8 +239,14 @@ class RobotBatch:
         near = ranges <= self._radius
         block = near & (kinds == KIND_ROBOT)
         any_block = np.logical_or.reduce(block, axis=1)
-        self._book.note_clear(tick, any_block)
         self._avoiding &= tick < self._avoid_end
+        if self._end_when_clear:
+            self._avoiding &= any_block  # the action ends once no sensor is blocked
+        # C ends at the first clear tick, or (collision_ends: foraging) once the robot
+        # is clear and its action over
+        self._book.note_clear(
+            tick, any_block | self._avoiding if self._c_until_free else any_block
+        )
         home = self._home_heading(pose)
         starts = any_block & ~self._avoiding
         self.decisions = None

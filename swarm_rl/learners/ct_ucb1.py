@@ -8,10 +8,15 @@ learning rate of 0.1. This project's reading (docs/model.md):
   reward rate compares them fairly; ei is already a fraction of time and is
   used as it is); the first sample initialises the value, later ones move
   it by the learning rate:  ``v <- v + rate * (x_k - v)``;
-- an arm is chosen by UCB1 with the bonus scaled to the observed range of
-  rates (UCB1's bound assumes rewards in [0, 1]):
-  ``score_a = v_a + c * (x_max - x_min) * sqrt(2 ln n / n_a)``,
-  untried arms first, ties broken by the robot's own draw;
+- an arm is chosen by UCB1 with the bonus scaled to the spread of the
+  observed rates (UCB1's bound assumes rewards in [0, 1]):
+  ``score_a = v_a + c * scale * sqrt(2 ln n / n_a)``,
+  untried arms first, ties broken by the robot's own draw. ``scale`` is
+  ``bonus_scale: range``: x_max - x_min of every rate the robot has seen (one
+  outlier sets it for good), or ``bonus_scale: std``: twice the running
+  standard deviation of those rates (Welford's algorithm), which equals the
+  range for a reward of two equally likely values and moves by O(1/n) per
+  outlier;
 - in evaluation (learning off) the choice is greedy: the best tried arm.
 
 Tables are per robot b, learner (sensor) l, learner state s and arm a:
@@ -24,15 +29,27 @@ import numpy as np
 
 from .common import argmax_rotated
 
+BONUS_SCALES = ("range", "std")
+
 
 class CTUCB1:
     """A batch of B robots, each with L independent CT-UCB1 learners over S states, A arms."""
 
     def __init__(
-        self, robots: int, learners: int, states: int, arms: int, rate: float, exploration: float
+        self,
+        robots: int,
+        learners: int,
+        states: int,
+        arms: int,
+        rate: float,
+        exploration: float,
+        bonus_scale: str = "range",
     ) -> None:
+        if bonus_scale not in BONUS_SCALES:
+            raise ValueError(f"bonus_scale must be one of {BONUS_SCALES}, got {bonus_scale!r}")
         self.rate = rate
         self.exploration = exploration
+        self.bonus_scale = bonus_scale
         self.values = np.zeros((robots, learners, states, arms))
         """Exponentially weighted mean reward rate per (robot, learner, state, arm)."""
         self.counts = np.zeros((robots, learners, states, arms), dtype=np.int64)
@@ -41,6 +58,8 @@ class CTUCB1:
         """Smallest reward rate seen by each robot (scales the bonus)."""
         self.rate_max = np.full(robots, -np.inf)
         """Largest reward rate seen by each robot."""
+        self.rate_stats = np.zeros((robots, 3)) if bonus_scale == "std" else None
+        """bonus_scale std: per robot (samples, mean, sum of squared deviations) of the rates."""
         # flat views for cheap gathers (the tables are only ever changed in place)
         self._arms = arms
         self._robot_stride = learners * states
@@ -49,23 +68,40 @@ class CTUCB1:
         self._counts_by_cell = self.counts.reshape(-1, arms)
 
     @staticmethod
-    def table_shapes(robots: int, learners: int, states: int, arms: int) -> dict:
+    def table_shapes(
+        robots: int, learners: int, states: int, arms: int, bonus_scale: str = "range"
+    ) -> dict:
         """Name -> (shape, dtype) of every stored array, for saving and memory accounting."""
-        return {
+        shapes = {
             "values": ((robots, learners, states, arms), np.dtype(np.float64)),
             "counts": ((robots, learners, states, arms), np.dtype(np.int64)),
             "rate_min": ((robots,), np.dtype(np.float64)),
             "rate_max": ((robots,), np.dtype(np.float64)),
         }
+        if bonus_scale == "std":
+            shapes["rate_stats"] = ((robots, 3), np.dtype(np.float64))
+        return shapes
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The learner state, by name (the arrays themselves, not copies)."""
-        return {
+        arrays = {
             "values": self.values,
             "counts": self.counts,
             "rate_min": self.rate_min,
             "rate_max": self.rate_max,
         }
+        if self.rate_stats is not None:
+            arrays["rate_stats"] = self.rate_stats
+        return arrays
+
+    def _scale(self, rows: np.ndarray) -> np.ndarray:
+        """The bonus scale (M,) of robots `rows` (1 until two different rates were seen)."""
+        if self.rate_stats is None:
+            spread = self.rate_max[rows] - self.rate_min[rows]
+        else:
+            n, _, m2 = self.rate_stats[rows].T
+            spread = 2.0 * np.sqrt(m2 / np.maximum(n, 1.0))
+        return np.where(spread > 0, spread, 1.0)
 
     def _cells(self, rows: np.ndarray, states: np.ndarray) -> np.ndarray:
         """Flat (robot, learner, state) cell index (M, L) of `rows` (M,) in `states` (M, L)."""
@@ -97,8 +133,7 @@ class CTUCB1:
             # best tried arm; a learner that tried none ties all arms
             return argmax_rotated(np.where(tried, value, -np.inf), offsets)
         # UCB1: v_a + c (x_max - x_min) sqrt(2 ln n / n_a); untried arms first
-        spread = self.rate_max[rows] - self.rate_min[rows]
-        scale = np.where(spread > 0, spread, 1.0)
+        scale = self._scale(rows)
         scale *= self.exploration
         log_n = np.log(np.maximum(np.add.reduce(count, axis=-1), 1))
         log_n *= 2.0
@@ -129,3 +164,12 @@ class CTUCB1:
         counts[flat] = pulls + 1  # the cells are distinct (rows and learners are)
         self.rate_min[rows] = np.minimum(self.rate_min[rows], rate_sample)
         self.rate_max[rows] = np.maximum(self.rate_max[rows], rate_sample)
+        if self.rate_stats is not None:
+            # Welford's running mean and sum of squared deviations, one sample per robot
+            stats = self.rate_stats[rows]
+            n = stats[:, 0] + 1.0
+            delta = rate_sample - stats[:, 1]
+            mean = stats[:, 1] + delta / n
+            stats[:, 2] += delta * (rate_sample - mean)
+            stats[:, 0], stats[:, 1] = n, mean
+            self.rate_stats[rows] = stats
