@@ -83,14 +83,19 @@ class Arena:
             space.add(body, shape)
             bodies.append(body)
         self.space = space
+        self._attach(drive, pose_rows, [b.id for b in bodies] + [space.static_body.id])
+        space.step(0.0)  # runs pymunk's one-off checks of the new bodies
+
+    def _attach(self, drive: np.ndarray | None, pose_rows: np.ndarray | None, ids: list) -> None:
+        """The batch I/O buffers over `self.space`, whose bodies must be in order `ids`."""
+        space = self.space
         self._out = pb.Buffer()
         # One drive record per body, the static body's last and always zero:
         # set_space_bodies reads a record for every body in the space.
         self.drive = self._buffer(drive, self.robots + 1)
         self._in = pb.Buffer()
         self._in.set_float_buf(self.drive)
-        self._check_order([b.id for b in bodies] + [space.static_body.id])
-        space.step(0.0)  # runs pymunk's one-off checks of the new bodies
+        self._check_order(ids)
         # theta, x, y per body, and spare rows: Chipmunk's append grows (moves)
         # an array that is about to fill up, which must not happen to numpy's.
         self._pose_rows = self._buffer(pose_rows, self.robots + 1 + SPARE_ROWS)
@@ -98,6 +103,21 @@ class Arena:
         self._fast = None
         if _FastIO.available():
             self._fast = _FastIO(space, self.drive, self._pose_rows)
+
+    def clone(self, drive: np.ndarray | None = None, pose_rows: np.ndarray | None = None):
+        """An independent copy of this world's physics in its current state.
+
+        The space is copied whole (`pymunk.Space.copy`: bodies, shapes and the
+        cached contacts the solver warm-starts from), so the copy driven by the
+        same velocities continues bit-identically. `drive` and `pose_rows` as in
+        the constructor.
+        """
+        copy = object.__new__(Arena)
+        copy.robots, copy.substep, copy.substeps = self.robots, self.substep, self.substeps
+        copy.space = self.space.copy()
+        robots = [b for b in copy.space.bodies if b.body_type == pymunk.Body.DYNAMIC]
+        copy._attach(drive, pose_rows, [b.id for b in robots] + [copy.space.static_body.id])
+        return copy
 
     @staticmethod
     def _buffer(given: np.ndarray | None, rows: int) -> np.ndarray:

@@ -28,6 +28,7 @@ pymunk Space: a world's run depends only on its seed and its commands.
 from __future__ import annotations
 
 import operator
+from copy import deepcopy
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
@@ -175,6 +176,41 @@ class WorldBatch:
         self._bases_reached = np.empty(self.rows, dtype=np.int64)
         self.tick = 0
         return self._observe(), {"seeds": seeds}
+
+    def clone(self, worlds: Sequence[int] | None = None) -> WorldBatch:
+        """An independent copy of worlds `worlds` (default: all), as they are now.
+
+        Each world's physics is copied whole (`Arena.clone`), with its random
+        stream, pucks, carried pucks, LEDs and counts, so the copy driven by the
+        same commands continues bit-identically to the original. The copy's
+        worlds are numbered 0..k-1 in the order given; `observe()` gives its
+        current observation.
+        """
+        self._require_reset()
+        chosen = list(range(self.worlds)) if worlds is None else [operator.index(w) for w in worlds]
+        n, k = self.robots, len(chosen)
+        copy = WorldBatch(self.config, n, k)
+        rows = (np.asarray(chosen, dtype=np.int64)[:, None] * n + np.arange(n)).reshape(-1)
+        copy._rngs = [deepcopy(self._rngs[w]) for w in chosen]
+        copy._drives = np.zeros((k, n + 1, 3))
+        copy._poses = np.zeros((k, n + 1 + SPARE_ROWS, 3))
+        copy._arenas = [
+            self._arenas[w].clone(copy._drives[i], copy._poses[i]) for i, w in enumerate(chosen)
+        ]
+        copy._xy, copy._theta = self._xy[rows].copy(), self._theta[rows].copy()
+        copy._carrying, copy._led = self._carrying[rows].copy(), self._led[rows].copy()
+        copy._pucks, copy._delivered = self._pucks[chosen].copy(), self._delivered[chosen].copy()
+        copy._puck_d2 = np.empty((k, n, self.config.pucks.count))
+        copy._reaching = np.empty(copy.rows, dtype=np.int64)
+        copy._bases_reached = np.empty(copy.rows, dtype=np.int64)
+        copy.tick = self.tick
+        copy._observe()  # the contacts that hold the next commands back
+        return copy
+
+    def observe(self) -> Observation:
+        """The observation of the current state (the one the last `reset`/`step` returned)."""
+        self._require_reset()
+        return self._observe()
 
     def _given(self, value: Any, shape: tuple[int, ...], name: str) -> np.ndarray | None:
         if value is None:

@@ -209,3 +209,24 @@ def _check_resume(batch, header, data, rows, path) -> None:
         arr = data.get(f"runtime/{name}")
         if arr is None or arr.shape != target.shape or arr.dtype != target.dtype:
             raise LearnerStateError(f"{path}: runtime array {name!r} missing or of another shape")
+
+
+def runtime_copy(batch: RobotBatch, *, tables: bool = False) -> RobotBatch:
+    """A new batch of the same robots in the same runtime state as `batch`.
+
+    The copy has `batch`'s configuration, seeds, ids and learning flag, its
+    runtime arrays (foraging and stage book) and its random streams' position,
+    so it acts exactly as `batch` would from here on as long as their tables
+    agree. Its learner tables are fresh (untrained, as a new batch starts them),
+    or with ``tables=True`` a copy of `batch`'s.
+    """
+    copy = type(batch)(
+        batch.config, batch.geometry, batch.streams.seeds, batch.robot_ids, learning=batch.learning
+    )
+    for name, target in copy.runtime.items():
+        target[...] = batch.runtime[name]
+    if tables:
+        for name, target in copy.learner_arrays().items():
+            target[...] = batch.learner_arrays()[name]
+    copy.streams.seek(batch.streams.ticks)
+    return copy
