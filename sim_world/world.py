@@ -28,9 +28,9 @@ pymunk Space: a world's run depends only on its seed and its commands.
 from __future__ import annotations
 
 import operator
-from copy import deepcopy
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from copy import deepcopy
 from typing import Any
 
 import numpy as np
@@ -187,7 +187,8 @@ class WorldBatch:
         current observation.
         """
         self._require_reset()
-        chosen = list(range(self.worlds)) if worlds is None else [operator.index(w) for w in worlds]
+        every = range(self.worlds)
+        chosen = list(every) if worlds is None else [operator.index(w) for w in worlds]
         n, k = self.robots, len(chosen)
         copy = WorldBatch(self.config, n, k)
         rows = (np.asarray(chosen, dtype=np.int64)[:, None] * n + np.arange(n)).reshape(-1)

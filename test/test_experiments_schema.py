@@ -88,13 +88,15 @@ def test_run_ids_are_stable_and_independent_of_order(tmp_path: Path) -> None:
     # A known id pins the hash against accidental changes (which would make every
     # committed result look unfinished).
     random_seed0 = next(r for r in expand(one) if r.method == "random" and r.seed == 0)
-    assert random_seed0.learning_hours == 0.0 and random_seed0.reward == "none"
-    assert random_seed0.run_id == "5b60fd4cd93cf2e7"
+    assert random_seed0.learning_hours == 0.01 and random_seed0.reward == "none"
+    modular_seed0 = next(r for r in expand(one) if r.method == "modular" and r.seed == 0)
+    assert random_seed0.run_id == "6f2750e3dea37d5d"  # changed with the warm-up
+    assert modular_seed0.run_id == "9733cef951ad5ede"  # unchanged since the first sweeps
     more = with_overrides(one, {"sweep.seeds.count": 3})
     assert set(ids) < {run.run_id for run in expand(more)}
     longer = with_overrides(one, {"protocol.learning_hours": 0.02})
     changed = {run.run_id for run in expand(longer)} - set(ids)
-    assert len(changed) == 2  # the modular runs; random has no learning phase
+    assert len(changed) == 4  # random warms up as long as modular learns
 
 
 def test_shared_runs_are_run_once_and_tasks_batch_seeds() -> None:

@@ -74,7 +74,9 @@ def test_end_to_end_results_figures_report(
             assert sum(row["curve"]) <= row["pucks_learning"]
             assert row["learner_states"] == 16 and row["learner_bytes"] > 0
         else:
-            assert row["curve"] == [] and row["learning_stages"] == 0
+            # the warm-up: as long as the learning phase, nothing learns
+            assert len(row["curve"]) == 6 and row["fresh_pucks"] is None
+            assert row["learner_bytes"] == 0
     assert sum(row["pucks"] for row in rows) > 0  # robots do deliver pucks
     # Rerunning skips every finished run.
     assert main(["run", str(tiny), "--out", str(reference), "--no-progress"]) == 0

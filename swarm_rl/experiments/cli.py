@@ -1,14 +1,18 @@
 """Command line: ``python -m swarm_rl.experiments {run,plots,report,estimate} ...``.
 
     run EXPERIMENT.yaml --out DIR [--workers N | --scheduler tcp://HOST:8786]
+        [--reading NAME ...] [--allow-mixed-versions]
         [--sweep.seeds.count 3 --protocol.learning_hours 2 ...]
-    plots DIR [--figures DIR]
-    report DIR [--figures DIR] [--output docs/reproduction.md]
+    plots DIR [--figures DIR] [--reading NAME ...]
+    report DIR [--figures DIR] [--output docs/reproduction.md] [--reading NAME ...]
     estimate EXPERIMENT.yaml --rate ROBOT_STEPS_PER_S_PER_CORE [--cores N]
 
 Every setting of the experiment's `sweep`, `protocol` and `execution`
 sections can be overridden with a flag of its dotted name (generated from
-the schema). `run` resumes: the runs already in DIR are skipped.
+the schema). `run` resumes: the runs already in DIR are skipped; it refuses
+a DIR whose rows were made by another code version unless
+--allow-mixed-versions. Every command works per reading (`--reading`,
+default all the experiment's readings).
 """
 
 from __future__ import annotations
@@ -63,6 +67,14 @@ def _run_parser(add_help: bool) -> argparse.ArgumentParser:
     parser.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--reading", action="append", default=None, metavar="NAME",
+        help="run only this reading's runs (repeatable; default: every reading)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--allow-mixed-versions", action="store_true",
+        help="add to a store whose rows were made by another code version",
+    )  # fmt: skip
     return parser
 
 
@@ -76,6 +88,8 @@ def _run(argv: list[str]) -> int:
         workers=args.workers,
         scheduler=args.scheduler,
         show_progress=not args.no_progress,
+        readings=args.reading,
+        allow_mixed_versions=args.allow_mixed_versions,
     )
     rate = summary.robot_steps / summary.wall_seconds if summary.wall_seconds > 0 else 0.0
     print(

@@ -11,11 +11,19 @@ of any size, in any process.
 Per run:
 
 1. reset the world from the run's seed;
-2. learning methods: ``learning_hours`` of simulated time with learning on,
-   counting pucks delivered per learning-curve window;
-3. learning off (greedy policy, no updates), stage counters reset, and
-   ``evaluation_minutes`` in the same world (no reset between the phases):
-   the pucks delivered now are the paper's metric.
+2. ``learning_hours`` of simulated time with learning on, counting pucks
+   delivered per learning-curve window; non-learning methods run the same
+   time as a warm-up (nothing learns, the world runs), so that every method
+   starts its evaluation from comparable worlds;
+3. learning off (greedy policy, no updates), stage counters reset: a
+   snapshot of the worlds (`WorldBatch.clone`) and of the robots' runtime
+   state (`persistence.runtime_copy`);
+4. ``evaluation_minutes`` from one copy of the snapshot with the learned
+   tables (no reset between the phases): the pucks delivered are the
+   paper's metric; for learning methods also from a second, identical copy
+   with fresh (untrained) tables and the same foraging, stage and random
+   state: the *fresh* control, which shows what learning adds. The two
+   arms differ only by their tables.
 """
 
 from __future__ import annotations
@@ -31,7 +39,9 @@ from sim_world.configio import ConfigError, with_overrides
 from sim_world.types import Command, Observation
 from sim_world.world import WorldBatch
 from swarm_rl.config import RobotConfig, load_robot_config
+from swarm_rl.experiments.provenance import settings_hash
 from swarm_rl.experiments.sweep import RunSpec, Task
+from swarm_rl.persistence import runtime_copy
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.states import FULL_STATES, SENSORS, STATES_PER_SENSOR
 
@@ -79,43 +89,62 @@ class Swarms:
     configuration, so each configuration's robots are one contiguous slice.
     """
 
-    def __init__(self, runs: tuple[RunSpec, ...], geometry: ArenaGeometry) -> None:
-        self.parts: list[tuple[slice, RobotBatch]] = []
-        self.robots = n = runs[0].robots
-        start = 0
+    def __init__(self, parts: list[tuple[slice, RobotBatch, bool]], robots: int) -> None:
+        self.parts = parts
+        """(rows, batch, learns) per robot configuration, in row order."""
+        self.robots = robots
+
+    @classmethod
+    def build(cls, runs: tuple[RunSpec, ...], geometry: ArenaGeometry) -> Swarms:
+        """The robots of `runs` (one world each, in order)."""
+        parts = []
+        n, start = runs[0].robots, 0
         while start < len(runs):
             stop = start
             while stop < len(runs) and runs[stop].robot_key == runs[start].robot_key:
                 stop += 1
             seeds = [run.seed for run in runs[start:stop]]
-            batch = RobotBatch.for_worlds(
-                robot_config(runs[start]), geometry, seeds, n, learning=runs[start].learns
-            )
-            self.parts.append((slice(start * n, stop * n), batch))
+            learns = runs[start].learns
+            config = robot_config(runs[start])
+            batch = RobotBatch.for_worlds(config, geometry, seeds, n, learning=learns)
+            parts.append((slice(start * n, stop * n), batch, learns))
             start = stop
+        return cls(parts, n)
+
+    def control(self, tables: bool = False) -> Swarms:
+        """The learning parts only, rows re-based, as `persistence.runtime_copy` copies:
+        the same runtime state with fresh tables (or, with `tables`, the same tables)."""
+        parts, start = [], 0
+        for rows, batch, learns in self.parts:
+            if learns:
+                size = rows.stop - rows.start
+                copy = runtime_copy(batch, tables=tables)
+                parts.append((slice(start, start + size), copy, True))
+                start += size
+        return Swarms(parts, self.robots)
 
     def act(self, observation: Observation) -> Command:
         """One tick of every robot; the commands in row order."""
         if len(self.parts) == 1:
             return self.parts[0][1].act(observation)
         return Command.concatenate(
-            [batch.act(observation.select(rows)) for rows, batch in self.parts]
+            [batch.act(observation.select(rows)) for rows, batch, _ in self.parts]
         )
 
     def stop_learning(self) -> None:
         """Learning off (greedy, no updates) and stage counters restarted."""
-        for _, batch in self.parts:
+        for _, batch, _ in self.parts:
             batch.learning = False
             batch.reset_counters()
 
     def counters(self, field: str) -> np.ndarray:
         """A `StageCounters` field (B,) of every robot, in row order."""
-        return np.concatenate([getattr(batch.counters(), field) for _, batch in self.parts])
+        return np.concatenate([getattr(batch.counters(), field) for _, batch, _ in self.parts])
 
     def memory(self) -> list[tuple[int, int]]:
         """(states, bytes) per robot of each row's learner, one entry per world."""
         out = []
-        for rows, batch in self.parts:
+        for rows, batch, _ in self.parts:
             out += [learner_memory(batch)] * ((rows.stop - rows.start) // self.robots)
         return out
 
@@ -146,15 +175,57 @@ def _phase(
     return observation, delivered, curve
 
 
+def _ratio(numerator: float, denominator: float) -> float:
+    return float(numerator / denominator) if denominator else math.nan
+
+
+def _evaluate(world: WorldBatch, robots: Swarms, ticks: int, progress) -> list[dict]:
+    """The evaluation phase in `world` (learning off); per world its result columns."""
+    _, pucks, _ = _phase(world, robots, world.observe(), ticks, 1, progress)
+    w = world.worlds
+    totals = {
+        name: _per_world(robots.counters(name), w)
+        for name in ("stages", "completed", "collision_time", "productive_time", "reward")
+    }
+    out = []
+    for k in range(w):
+        c, p, done = (totals[n][k] for n in ("collision_time", "productive_time", "completed"))
+        out.append(
+            dict(
+                pucks=int(pucks[k]),
+                stages=int(totals["stages"][k]),
+                completed=int(done),
+                total_c_s=float(c),
+                total_p_s=float(p),
+                c_fraction=_ratio(c, c + p),
+                mean_reward=_ratio(totals["reward"][k], done),
+                mean_c_s=_ratio(c, done),
+                mean_p_s=_ratio(p, done),
+            )
+        )
+    return out
+
+
 def _per_world(values: np.ndarray, worlds: int) -> np.ndarray:
     return values.reshape(worlds, -1).sum(axis=1)
 
 
-def run_task(task: Task, progress: Callable[[int], None] | None = None) -> list[dict]:
+FRESH_FIELDS = ("pucks", "stages", "completed", "total_c_s", "total_p_s", "c_fraction")
+"""The control arm's columns, each stored as ``fresh_<name>`` (and fresh_mean_reward)."""
+
+
+def run_task(
+    task: Task, progress: Callable[[int], None] | None = None, *, control_tables: str = "fresh"
+) -> list[dict]:
     """Run every run of `task` through the protocol; one result row per run.
 
-    `progress` is called now and then with the robot-steps simulated since
-    the last call.
+    Learning (for non-learners: the same time as a warm-up), then learning
+    off and a snapshot of the worlds and robots; the evaluation runs from one
+    copy of the snapshot with the learned tables and, for learning methods,
+    from another with fresh tables (`control_tables="learned"` gives the
+    control arm the learned tables instead: a check that the arms differ
+    only by their tables). `progress` is called now and then with the
+    robot-steps simulated since the last call.
     """
     runs = task.runs
     first = runs[0]
@@ -164,29 +235,34 @@ def run_task(task: Task, progress: Callable[[int], None] | None = None) -> list[
     wcfg = world_config(first)
     world = WorldBatch(wcfg, first.robots, len(runs))
     observation, _ = world.reset(seeds=[run.seed for run in runs])
-    robots = Swarms(runs, ArenaGeometry.from_arena(wcfg.arena))
+    robots = Swarms.build(runs, ArenaGeometry.from_arena(wcfg.arena))
     w = len(runs)
-    observation, learned, curve = _phase(
+    _, learned, curve = _phase(
         world, robots, observation, first.learning_ticks, first.window_ticks, progress
     )
     learning_stages = _per_world(robots.counters("stages"), w)
     robots.stop_learning()
-    _, pucks, _ = _phase(world, robots, observation, first.evaluation_ticks, 1, progress)
-    completed = _per_world(robots.counters("completed"), w)
-    total_c = _per_world(robots.counters("collision_time"), w)
-    total_p = _per_world(robots.counters("productive_time"), w)
-    stages = _per_world(robots.counters("stages"), w)
+    learners = [k for k, run in enumerate(runs) if run.learns]
+    # Both arms start from copies of the snapshot, never from the original:
+    # two copies are bit-identical, a copy and the original are not.
+    control = robots.control(tables=control_tables == "learned")
+    fresh_world = world.clone(learners) if learners else None
+    ticks = first.evaluation_ticks
+    evaluation = _evaluate(world.clone(), robots, ticks, progress)
+    fresh = _evaluate(fresh_world, control, ticks, progress) if learners else []
+    fresh_of = dict(zip(learners, fresh, strict=True))
     memory = robots.memory()
     wall = (time.perf_counter() - started) / w
+    configs = {run.robot_key: robot_config(run) for run in runs}
     rows = []
     for k, run in enumerate(runs):
         row = run.settings()
+        row["config_hash"] = settings_hash(wcfg, configs[run.robot_key])
+        row.update(evaluation[k])
+        arm = fresh_of.get(k, {})
+        row.update({f"fresh_{name}": arm.get(name) for name in (*FRESH_FIELDS, "mean_reward")})
         row.update(
-            pucks=int(pucks[k]),
             pucks_learning=int(learned[k]),
-            stages=int(stages[k]),
-            mean_c_s=float(total_c[k] / completed[k]) if completed[k] else math.nan,
-            mean_p_s=float(total_p[k] / completed[k]) if completed[k] else math.nan,
             learning_stages=int(learning_stages[k]),
             learner_states=memory[k][0],
             learner_bytes=memory[k][1],

@@ -11,11 +11,12 @@ from pathlib import Path
 from tqdm import tqdm
 
 from swarm_rl.experiments.execute import run_dask, run_local
+from swarm_rl.experiments.provenance import check_versions, code_version
 from swarm_rl.experiments.schema import Experiment
 from swarm_rl.experiments.store import ResultStore
-from swarm_rl.experiments.sweep import expand, make_tasks
+from swarm_rl.experiments.sweep import RunSpec, expand, make_tasks
 
-__all__ = ["SweepSummary", "run_sweep"]
+__all__ = ["SweepSummary", "check_configs", "run_sweep"]
 
 
 @dataclass(frozen=True)
@@ -34,6 +35,21 @@ class SweepSummary:
     """Wall time of this call."""
 
 
+def check_configs(runs: list[RunSpec]) -> int:
+    """Build every run's world and robot configuration before anything is simulated:
+    a bad override key fails here (a `ConfigError` naming it). Returns how many
+    distinct configurations there are."""
+    from swarm_rl.experiments.protocol import robot_config, world_config  # needs the cores
+
+    worlds = {(run.arena, run.world): run for run in runs}
+    robots = {run.robot_key: run for run in runs}
+    for run in worlds.values():
+        world_config(run)
+    for run in robots.values():
+        robot_config(run)
+    return len(worlds) * len(robots)
+
+
 def run_sweep(
     experiment: Experiment,
     out: str | os.PathLike[str],
@@ -41,19 +57,27 @@ def run_sweep(
     workers: int | None = None,
     scheduler: str | None = None,
     show_progress: bool = True,
+    readings: list[str] | None = None,
+    allow_mixed_versions: bool = False,
 ) -> SweepSummary:
-    """Run every run of `experiment` that is not yet in the store at `out`.
+    """Run every run of `experiment` (of `readings`, default all) not yet in the store at `out`.
 
     Runs go to a process pool of `workers` processes (default: one per core),
     or to the Dask scheduler at address `scheduler`. Each finished task is
-    appended to the store at once; at the end the store is compacted.
+    appended to the store at once, every row stamped with the code version;
+    at the end the store is compacted. A store with
+    rows of another code version is refused unless `allow_mixed_versions`.
     """
     from swarm_rl.experiments.protocol import run_task  # needs the cores
 
     store = ResultStore(out)
+    runs = expand(experiment, readings)
+    check_configs(runs)
+    version = code_version()
+    if not allow_mixed_versions:
+        check_versions(store.versions(), version, str(store.root))
     store.root.mkdir(parents=True, exist_ok=True)
     _write_experiment(experiment, store.root)
-    runs = expand(experiment)
     done = store.finished()
     pending = [run for run in runs if run.run_id not in done]
     tasks = make_tasks(pending, experiment.execution.rows_per_batch)
@@ -74,6 +98,8 @@ def run_sweep(
             count = workers if workers is not None else (os.cpu_count() or 1)
             finished = run_local(run_task, tasks, count, bar.update)
         for task, rows in finished:
+            for row in rows:
+                row["code_version"] = version
             store.append(rows, task.task_id)
     store.compact()
     return SweepSummary(

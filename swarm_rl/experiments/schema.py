@@ -22,6 +22,7 @@ from sim_world.configio import Config, ConfigError, load
 
 __all__ = [
     "ACTIONS",
+    "DEFAULT_READING",
     "LEARNING_METHODS",
     "METHODS",
     "REWARDS",
@@ -29,6 +30,7 @@ __all__ = [
     "Execution",
     "Experiment",
     "Protocol",
+    "Reading",
     "Seeds",
     "Sweep",
     "Variant",
@@ -95,7 +97,9 @@ class Protocol(Config):
     """The paper's protocol (Section 5): learn, then stop learning and evaluate."""
 
     learning_hours: float = Field(12.0, ge=0.0)
-    """Simulated hours of the learning phase (learning methods only; the paper: 12)."""
+    """Simulated hours of the learning phase (the paper: 12). Non-learning methods run
+    the same time as a warm-up (nothing learns, the world runs), so that every
+    method starts its evaluation from comparable worlds."""
     evaluation_minutes: float = Field(20.0, gt=0.0)
     """Simulated minutes of the evaluation phase, learning off (the paper: 20)."""
     curve_window_minutes: float = Field(20.0, gt=0.0)
@@ -120,6 +124,44 @@ class Variant(Config):
     robot: dict[str, Scalar] = Field(default_factory=dict)
     """Dotted robot-configuration keys set for this variant, e.g.
     ``council.sigma_unit: step``; applied over the experiment's `robot`."""
+
+
+class Reading(Config):
+    """One reading of the model (e.g. what a clear learner votes): overrides for some methods.
+
+    Every comparison's lines are run under every reading of the experiment.
+    The overrides are not checked here: a key that the world or robot
+    configuration does not have fails when `run` builds every run's
+    configuration, before anything is simulated.
+    """
+
+    name: str = Field(pattern=r"^[a-z][a-z0-9_]*$")
+    """Identifier, used in figure file names and the results' `reading` column."""
+    label: str = ""
+    """Human-readable name for the report (default: the name)."""
+    description: str = ""
+    """What this reading says, and which sentence of the paper it reads."""
+    world: dict[str, Scalar] = Field(default_factory=dict)
+    """Dotted world-configuration keys (world.yaml) set by this reading."""
+    robot: dict[str, Scalar] = Field(default_factory=dict)
+    """Dotted robot-configuration keys (robot.yaml) set by this reading; applied over
+    the experiment's and the variant's."""
+    applies_to: tuple[Method, ...] | None = None
+    """Methods whose runs take the overrides (default: all). For the others the run is
+    the first reading's run: same settings, same run id, run once."""
+
+    def applies(self, method: str) -> bool:
+        """Whether this reading's overrides apply to `method`'s runs."""
+        return self.applies_to is None or method in self.applies_to
+
+    @property
+    def title(self) -> str:
+        """The label, or the name."""
+        return self.label or self.name
+
+
+DEFAULT_READING = Reading(name="default")
+"""The reading of an experiment that names none: no overrides."""
 
 
 class Comparison(Config):
@@ -166,16 +208,31 @@ class Experiment(Config):
     """Dotted robot-configuration keys set for every run."""
     comparisons: tuple[Comparison, ...]
     """The figures to produce; their runs are the sweep."""
+    readings: tuple[Reading, ...] = (DEFAULT_READING,)
+    """Readings of the model, each run with every comparison's lines; the first is the
+    reference (the report shows it in full, the others by the claims matrix and
+    the key tables)."""
 
     @model_validator(mode="after")
     def _unique_names(self) -> Experiment:
-        names = [c.name for c in self.comparisons]
-        if not names:
-            raise ValueError("comparisons: at least one comparison is needed")
-        repeated = sorted({n for n in names if names.count(n) > 1})
-        if repeated:
-            raise ValueError(f"comparisons: repeated names {repeated}")
+        for section in ("comparisons", "readings"):
+            names = [c.name for c in getattr(self, section)]
+            if not names:
+                raise ValueError(f"{section}: at least one is needed")
+            repeated = sorted({n for n in names if names.count(n) > 1})
+            if repeated:
+                raise ValueError(f"{section}: repeated names {repeated}")
         return self
+
+    def reading(self, name: str | None = None) -> Reading:
+        """The reading called `name` (None: the first, the reference reading)."""
+        if name is None:
+            return self.readings[0]
+        for reading in self.readings:
+            if reading.name == name:
+                return reading
+        known = ", ".join(r.name for r in self.readings)
+        raise ConfigError(f"experiment {self.name}: no reading {name!r} (readings: {known})")
 
 
 def load_experiment(path: str | Path) -> Experiment:

@@ -23,6 +23,17 @@ import pyarrow.parquet as pq
 
 __all__ = ["SCHEMA", "ResultStore"]
 
+_ARM = (
+    ("completed", pa.int64()),
+    ("total_c_s", pa.float64()),
+    ("total_p_s", pa.float64()),
+    ("c_fraction", pa.float64()),
+    ("mean_reward", pa.float64()),
+)
+"""The stage statistics of an evaluation arm (see SCHEMA)."""
+FRESH_COLUMNS = ("fresh_pucks", "fresh_stages", *(f"fresh_{name}" for name, _ in _ARM))
+"""The control arm's columns: null for non-learning methods and in older stores."""
+
 SCHEMA = pa.schema(
     [
         ("run_id", pa.string()),
@@ -37,32 +48,50 @@ SCHEMA = pa.schema(
         ("curve_window_minutes", pa.float64()),
         ("world", pa.string()),
         ("robot", pa.string()),
+        ("reading", pa.string()),
         ("pucks", pa.int64()),
         ("pucks_learning", pa.int64()),
         ("stages", pa.int64()),
         ("mean_c_s", pa.float64()),
         ("mean_p_s", pa.float64()),
+        *_ARM,
+        *[
+            (f"fresh_{name}", kind)
+            for name, kind in (("pucks", pa.int64()), ("stages", pa.int64()), *_ARM)
+        ],
         ("learning_stages", pa.int64()),
         ("learner_states", pa.int64()),
         ("learner_bytes", pa.int64()),
         ("curve", pa.list_(pa.int32())),
         ("wall_seconds", pa.float64()),
+        ("code_version", pa.string()),
+        ("config_hash", pa.string()),
     ]
 )
 """Columns of a results row.
 
 pucks: delivered during the evaluation phase (the paper's metric).
 pucks_learning: delivered during the learning phase.
+reading: the (first) reading of the experiment that asked for the run.
 stages, mean_c_s, mean_p_s: collision stages begun in the evaluation phase
 (all robots), their mean collision time C and productive time P in seconds
-(NaN when no stage completed). learning_stages: stages in the learning phase.
+(NaN when no stage completed); completed: stages completed (C and P known);
+total_c_s, total_p_s: their summed C and P, s; c_fraction: C / (C + P);
+mean_reward: mean reward per completed stage. fresh_*: the same for the
+evaluation of learning methods run again with fresh (untrained) tables from
+the same world and robot state (null for non-learning methods).
+learning_stages: stages in the learning phase (the warm-up for non-learners).
 learner_states / learner_bytes: stored states and bytes of learner state per
 robot. curve: pucks delivered per learning-curve window of the learning phase
-(whole windows only; empty for non-learning methods). wall_seconds: the batch's wall time divided
-by its runs (the only column that differs between identical runs).
+(whole windows only; the warm-up's for non-learning methods). wall_seconds: the
+batch's wall time divided by its runs (differs between identical runs).
+code_version: the code that made the row (git commit, or the package version);
+config_hash: a hash of the run's resolved world and robot configurations.
+Stores written before a column existed read it as null.
 """
 
-RESULT_COLUMNS = tuple(name for name in SCHEMA.names if name != "wall_seconds")
+PROVENANCE_COLUMNS = ("wall_seconds", "code_version")
+RESULT_COLUMNS = tuple(name for name in SCHEMA.names if name not in PROVENANCE_COLUMNS)
 """Columns that are a deterministic function of the run's settings."""
 
 
@@ -114,6 +143,16 @@ class ResultStore:
         for path in self._files():
             ids.update(pq.read_table(path, columns=["run_id"]).column(0).to_pylist())
         return ids
+
+    def versions(self) -> set[str | None]:
+        """The code versions of the stored rows (None: a row without one, e.g. an old store)."""
+        found: set[str | None] = set()
+        for path in self._files():
+            if "code_version" not in pq.read_schema(path).names:
+                found.add(None)
+                continue
+            found.update(pq.read_table(path, columns=["code_version"]).column(0).to_pylist())
+        return found
 
     def rows(self) -> list[dict]:
         """Every finished run as a dict per row."""

@@ -16,9 +16,9 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Iterable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
-from swarm_rl.experiments.schema import LEARNING_METHODS, Comparison, Experiment
+from swarm_rl.experiments.schema import LEARNING_METHODS, Comparison, Experiment, Reading
 
 __all__ = ["Line", "RunSpec", "Task", "expand", "lines_of", "make_tasks", "runs_of_line"]
 
@@ -39,13 +39,16 @@ class RunSpec:
     actions: str
     seed: int
     learning_hours: float
-    """0 for non-learning methods."""
+    """The learning phase; for non-learning methods a warm-up of the same length."""
     evaluation_minutes: float
     curve_window_minutes: float
     world: tuple[tuple[str, object], ...] = ()
     """Sorted (dotted key, value) pairs set in the world configuration."""
     robot: tuple[tuple[str, object], ...] = ()
     """Sorted (dotted key, value) pairs set in the robot configuration."""
+    reading: str = field(default="default", compare=False)
+    """The (first) reading that asks for this run; not part of its identity: a run
+    that several readings share is one run."""
 
     @property
     def learns(self) -> bool:
@@ -55,7 +58,9 @@ class RunSpec:
     @property
     def run_id(self) -> str:
         """A 16-hex-digit hash of every setting: equal settings, equal id."""
-        text = json.dumps(asdict(self), sort_keys=True, separators=(",", ":"))
+        identity = asdict(self)
+        del identity["reading"]
+        text = json.dumps(identity, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     @property
@@ -80,8 +85,8 @@ class RunSpec:
 
     @property
     def learning_ticks(self) -> int:
-        """Ticks of the learning phase (0 for non-learning methods)."""
-        return round(self.learning_hours * 3600.0 / self.dt) if self.learns else 0
+        """Ticks of the learning phase (the warm-up of non-learning methods)."""
+        return round(self.learning_hours * 3600.0 / self.dt)
 
     @property
     def evaluation_ticks(self) -> int:
@@ -95,8 +100,10 @@ class RunSpec:
 
     @property
     def robot_steps(self) -> int:
-        """Robot-steps of the whole run (robots x ticks), the unit of cost."""
-        return self.robots * (self.learning_ticks + self.evaluation_ticks)
+        """Robot-steps of the whole run (robots x ticks), the unit of cost; learning
+        methods run the evaluation twice (learned and fresh tables)."""
+        evaluations = 2 if self.learns else 1
+        return self.robots * (self.learning_ticks + evaluations * self.evaluation_ticks)
 
     def settings(self) -> dict[str, object]:
         """The settings as one flat row with the run id (overrides as JSON text)."""
@@ -173,9 +180,24 @@ def lines_of(experiment: Experiment, comparison: Comparison) -> list[Line]:
     return list(seen)
 
 
-def runs_of_line(experiment: Experiment, line: Line, arena: str, robots: int) -> list[RunSpec]:
-    """The runs (one per seed) of `line` in `arena` with `robots` robots."""
+def runs_of_line(
+    experiment: Experiment,
+    line: Line,
+    arena: str,
+    robots: int,
+    reading: Reading | None = None,
+) -> list[RunSpec]:
+    """The runs (one per seed) of `line` in `arena` with `robots` robots under `reading`.
+
+    `reading` None is the experiment's first (reference) reading. Its world
+    and robot overrides apply only to the methods in its `applies_to`; the
+    other methods' runs are those of no reading at all.
+    """
     protocol = experiment.protocol
+    reading = reading or experiment.reading()
+    applies = reading.applies(line.method)
+    world = _pairs(experiment.world, reading.world if applies else {})
+    robot = _pairs(dict(line.robot), reading.robot if applies else {})
     return [
         RunSpec(
             arena=arena,
@@ -184,25 +206,29 @@ def runs_of_line(experiment: Experiment, line: Line, arena: str, robots: int) ->
             reward=line.reward,
             actions=line.actions,
             seed=seed,
-            learning_hours=protocol.learning_hours if line.learns else 0.0,
+            learning_hours=protocol.learning_hours,
             evaluation_minutes=protocol.evaluation_minutes,
             curve_window_minutes=protocol.curve_window_minutes,
-            world=_pairs(experiment.world),
-            robot=line.robot,
+            world=world,
+            robot=robot,
+            reading=reading.name,
         )
         for seed in experiment.sweep.seeds.values()
     ]
 
 
-def expand(experiment: Experiment) -> list[RunSpec]:
-    """Every distinct run of the experiment, each once, in a stable order."""
+def expand(experiment: Experiment, readings: Iterable[str] | None = None) -> list[RunSpec]:
+    """Every distinct run of the experiment (of the named `readings`; default all),
+    each once, in a stable order; a run shared by readings records the first."""
+    chosen = [experiment.reading(name) for name in readings] if readings else None
     unique: dict[str, RunSpec] = {}
-    for comparison in experiment.comparisons:
-        for line in lines_of(experiment, comparison):
-            for arena in experiment.sweep.arenas:
-                for robots in experiment.sweep.robots:
-                    for run in runs_of_line(experiment, line, arena, robots):
-                        unique.setdefault(run.run_id, run)
+    for reading in chosen or experiment.readings:
+        for comparison in experiment.comparisons:
+            for line in lines_of(experiment, comparison):
+                for arena in experiment.sweep.arenas:
+                    for robots in experiment.sweep.robots:
+                        for run in runs_of_line(experiment, line, arena, robots, reading):
+                            unique.setdefault(run.run_id, run)
     return list(unique.values())
 
 

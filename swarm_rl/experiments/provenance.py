@@ -1,0 +1,83 @@
+"""Where a result row comes from: the code version and a hash of the model's settings.
+
+`code_version` is the git commit of the checkout the code runs from, with
+``+dirty.<hash of the diff>`` when its sources differ from that commit (so
+two different uncommitted edits are two versions); outside a git checkout,
+the installed package's version (``swarm_rl <version>``). `settings_hash` is
+a hash of a run's resolved world and robot configurations, so a row says
+which model made it even after a default changed.
+
+A sweep resumed into a store whose rows carry another code version (or none:
+stores written before this column) would mix two versions of the model; it
+is refused unless asked for (`--allow-mixed-versions`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import subprocess
+from collections.abc import Iterable
+from functools import cache
+from importlib import metadata
+from pathlib import Path
+
+from sim_world.configio import ConfigError
+
+__all__ = ["MixedVersionsError", "check_versions", "code_version", "settings_hash"]
+
+SOURCES = ("sim_world", "swarm_rl", "config", "setup.py")
+"""The paths whose uncommitted changes make a checkout dirty (not results, not docs)."""
+ROOT = Path(__file__).resolve().parents[2]
+
+
+class MixedVersionsError(ConfigError):
+    """Resuming would mix results of two code versions."""
+
+
+def _git(*args: str) -> str | None:
+    try:
+        done = subprocess.run(
+            ["git", "-C", str(ROOT), *args], capture_output=True, text=True, timeout=30
+        )
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return done.stdout if done.returncode == 0 else None
+
+
+@cache
+def code_version() -> str:
+    """The running code's version: ``<commit>[+dirty.<diff hash>]`` or the package's."""
+    commit = _git("rev-parse", "HEAD")
+    if commit:
+        diff = _git("diff", "HEAD", "--", *SOURCES) or ""
+        untracked = _git("ls-files", "--others", "--exclude-standard", "--", *SOURCES) or ""
+        if diff or untracked:
+            digest = hashlib.sha256((diff + untracked).encode()).hexdigest()[:12]
+            return f"{commit.strip()[:12]}+dirty.{digest}"
+        return commit.strip()[:12]
+    try:
+        return f"swarm_rl {metadata.version('swarm_rl')}"
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+def settings_hash(world: object, robot: object) -> str:
+    """A 16-hex-digit hash of a resolved world and robot configuration (pydantic models)."""
+    text = json.dumps(
+        {"world": world.model_dump(mode="json"), "robot": robot.model_dump(mode="json")},
+        sort_keys=True,
+        separators=(",", ":"),
+    )
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def check_versions(stored: Iterable[str | None], current: str, where: str) -> None:
+    """Refuse (`MixedVersionsError`) when `stored` versions include one other than `current`."""
+    others = sorted({v or "unrecorded" for v in stored if v != current})
+    if others:
+        raise MixedVersionsError(
+            f"{where}: holds rows of code version {', '.join(others)}, this code is {current}; "
+            "resuming would mix versions of the model (use a new --out, or "
+            "--allow-mixed-versions to add to it anyway)"
+        )
