@@ -130,3 +130,62 @@ def test_every_shipped_experiment_file_loads(path: Path) -> None:
     experiment = load_experiment(path)
     assert experiment.name == path.stem
     assert expand(experiment)
+
+
+READINGS = (
+    GOOD
+    + """
+readings:
+  - {name: default}
+  - name: heading
+    label: clear learners vote the heading
+    robot: {council.sigma: 3.0}
+    applies_to: [modular]
+  - name: bigger
+    world: {pucks.count: 25}
+"""
+)
+
+
+def test_default_reading_is_one_named_default(tmp_path: Path) -> None:
+    experiment = load_experiment(write(tmp_path, GOOD))
+    assert [r.name for r in experiment.readings] == ["default"]
+    assert experiment.reading().world == {} and experiment.reading().applies("random")
+    assert {run.reading for run in expand(experiment)} == {"default"}
+
+
+def test_readings_apply_only_to_their_methods_and_share_runs(tmp_path: Path) -> None:
+    experiment = load_experiment(write(tmp_path, READINGS))
+    runs = expand(experiment)
+    # default: 2 methods x 2 seeds; heading: modular only (random shares the
+    # default's runs); bigger: both methods again.
+    assert len(runs) == 4 + 2 + 4
+    by_reading = {name: [r for r in runs if r.reading == name] for name in ("default", "heading")}
+    assert {r.method for r in by_reading["heading"]} == {"modular"}
+    assert all(dict(r.robot) == {"council.sigma": 3.0} for r in by_reading["heading"])
+    assert all(r.robot == () for r in by_reading["default"])
+    only = expand(experiment, ["heading"])
+    assert {r.method for r in only} == {"modular", "random"}
+    random_runs = {r.run_id for r in only if r.method == "random"}
+    assert random_runs == {r.run_id for r in by_reading["default"] if r.method == "random"}
+    bigger = [r for r in runs if r.reading == "bigger"]
+    assert all(dict(r.world) == {"pucks.count": 25} for r in bigger)
+    with pytest.raises(ConfigError, match="no reading 'nope'"):
+        expand(experiment, ["nope"])
+
+
+def test_repeated_reading_names_are_an_error(tmp_path: Path) -> None:
+    text = GOOD + "readings: [{name: a}, {name: a}]\n"
+    with pytest.raises(ConfigError, match="readings: repeated names"):
+        load_experiment(write(tmp_path, text))
+
+
+def test_a_bad_override_key_fails_before_anything_runs(tmp_path: Path) -> None:
+    from swarm_rl.experiments.runner import run_sweep
+
+    text = GOOD + "readings: [{name: default}, {name: typo, robot: {council.sigmaa: 1}}]\n"
+    experiment = load_experiment(write(tmp_path, text))  # the schema does not check keys
+    out = tmp_path / "out"
+    with pytest.raises(ConfigError, match=r"council\.sigmaa"):
+        run_sweep(experiment, out, workers=1, show_progress=False)
+    assert not out.exists()

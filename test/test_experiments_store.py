@@ -61,3 +61,59 @@ def test_convergence_hours() -> None:
     assert convergence_hours(falling, 1.0) == 7.0
     assert math.isinf(convergence_hours([1, 1, 1, 1, 1, 1, 1, 40], 1.0))
     assert math.isnan(convergence_hours([1, 2, 3], 1.0))
+
+
+def test_new_columns_round_trip_and_old_stores_read_as_null(tmp_path: Path) -> None:
+    import pyarrow as pa
+
+    from swarm_rl.experiments.store import FRESH_COLUMNS
+
+    store = ResultStore(tmp_path / "new")
+    fresh = row("a", 5)
+    fresh.update(fresh_pucks=4, c_fraction=0.25, code_version="abc", config_hash="f00")
+    store.append([fresh], "t")
+    (back,) = store.rows()
+    assert back["fresh_pucks"] == 4 and back["c_fraction"] == 0.25
+    assert back["code_version"] == "abc" and store.versions() == {"abc"}
+    # A store written before the new columns: they read as null.
+    old_names = [n for n in SCHEMA.names if n not in (*FRESH_COLUMNS, "reading", "completed")]
+    old_names = [n for n in old_names if n not in ("code_version", "config_hash")]
+    old = ResultStore(tmp_path / "old")
+    old.root.mkdir()
+    values = {k: v for k, v in row("z", 7).items() if k in old_names}
+    pq.write_table(pa.Table.from_pylist([values], schema=pa.schema(
+        [SCHEMA.field(n) for n in old_names]
+    )), old.main)  # fmt: skip
+    (legacy,) = old.rows()
+    assert legacy["pucks"] == 7 and legacy["fresh_pucks"] is None
+    assert legacy["code_version"] is None and old.versions() == {None}
+
+
+def test_resuming_onto_another_code_version_is_refused(tmp_path: Path) -> None:
+    from sim_world.configio import from_mapping
+    from swarm_rl.experiments.cli import main
+    from swarm_rl.experiments.provenance import MixedVersionsError, code_version
+    from swarm_rl.experiments.runner import run_sweep
+    from swarm_rl.experiments.schema import Experiment
+
+    experiment = from_mapping(Experiment, {
+        "name": "one", "sweep": {"arenas": ["arena1"], "robots": [4], "seeds": {"count": 1}},
+        "protocol": {"learning_hours": 0.0, "evaluation_minutes": 0.05},
+        "comparisons": [{"name": "m", "methods": ["random"]}],
+    }, "test")  # fmt: skip
+    out = tmp_path / "out"
+    stale = row("someone-else", 1)
+    stale["code_version"] = "0123456789ab"
+    ResultStore(out).append([stale], "old")
+    try:
+        run_sweep(experiment, out, workers=1, show_progress=False)
+    except MixedVersionsError as error:
+        message = str(error)
+    assert "0123456789ab" in message and code_version() in message
+    assert "--allow-mixed-versions" in message and "\n" not in message
+    summary = run_sweep(experiment, out, workers=1, show_progress=False, allow_mixed_versions=True)
+    assert summary.ran == 1
+    assert ResultStore(out).versions() == {"0123456789ab", code_version()}
+    # The command line: one line on stderr, exit status 2.
+    (tmp_path / "one.json").write_text((out / "experiment.json").read_text())
+    assert main(["run", str(tmp_path / "one.json"), "--out", str(out), "--no-progress"]) == 2
