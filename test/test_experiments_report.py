@@ -38,18 +38,22 @@ def paper_like(run: RunSpec) -> float:
     return BASE[run.arena] * value
 
 
-def make_rows(experiment, mean=paper_like) -> dict:
+def make_rows(experiment, mean=paper_like, noise: float = 1.0) -> dict:
     rows = []
     for run in expand(experiment):
         row = run.settings()
         curve = [min(10, 2 * (i + 1)) for i in range(36)] if run.learns else []
+        pucks = round(mean(run) + noise * ((run.seed % 3) - 1))
         row.update(
-            pucks=round(mean(run)) + (run.seed % 3) - 1, pucks_learning=sum(curve),
+            pucks=pucks, pucks_learning=sum(curve),
             stages=10, mean_c_s=1.0, mean_p_s=5.0, learning_stages=100,
             learner_states={"modular": 16}.get(run.method, 256) if run.learns else 0,
             learner_bytes={"modular": 2064}.get(run.method, 16392) if run.learns else 0,
-            curve=curve, wall_seconds=0.0,
+            curve=curve, wall_seconds=0.0, completed=9, total_c_s=9.0, total_p_s=45.0,
+            c_fraction=9.0 / 54.0, mean_reward=0.5,
         )  # fmt: skip
+        if run.learns:  # learning adds 5 pucks, 4 or 6 by seed
+            row.update(fresh_pucks=pucks - 5 - (run.seed % 2) * 2 + 1, fresh_stages=12)
         rows.append(row)
     return index_rows(rows)
 
@@ -92,8 +96,8 @@ def test_missing_runs_are_not_run(experiment) -> None:
 def test_report_and_figures(experiment, tmp_path: Path) -> None:
     rows = make_rows(experiment)
     written = plot_all(experiment, rows, tmp_path / "img")
-    # 4 comparisons x 3 arenas, 3 learning-curve figures, the memory table.
-    assert len(written) == 12 + 3 + 1
+    # 4 comparisons x 3 arenas, 3 learning-curve and 3 learned-vs-fresh figures, memory.
+    assert len(written) == 12 + 3 + 3 + 1
     assert all(path.stat().st_size > 10_000 for path in written)
     text = render_report(experiment, rows, tmp_path / "img", tmp_path / "r.md", "cmd")
     assert text.count("**agrees**") >= 7
@@ -104,6 +108,54 @@ def test_report_and_figures(experiment, tmp_path: Path) -> None:
     # Curves go 2, 4, 6, 8, 10, 10, ...: the 3-window mean stays >= 9 from
     # windows 4-6 (8, 10, 10) on, so converged after 6 windows of 20 min; the first
     # quarter (9 windows) averages 7.8.
-    assert "| Modular (Δ reward) | arena1 | 2.0 h (8 → 10) |" in text
+    assert "| Modular (Δ reward) | arena1 | 2.0 h (8 → 10); fresh 95 |" in text
     assert "| Modular | binary | 16 | 2,064 | 2,064 |" in text and "Krembot" in text
     assert "43,046,721" in text
+
+
+def test_noisy_data_is_inconclusive(experiment) -> None:
+    # Three seeds spread by +-40 % of the mean: no test can tell, either way.
+    results = check_claims(experiment, make_rows(experiment, noise=40.0))
+    verdicts = {c.number: c.verdict for c in results}
+    assert verdicts[3] == "inconclusive" and verdicts[1] == "inconclusive"
+    assert "0 agree, 0 disagree" in results[2].summary
+
+
+def test_partly_when_some_points_agree(experiment) -> None:
+    def half(run: RunSpec) -> float:
+        value = paper_like(run)
+        if run.method == "modular" and run.arena == "arena2":
+            value *= 0.5  # modular far from dynamic window in arena 2 only
+        return value
+
+    results = {c.number: c for c in check_claims(experiment, make_rows(experiment, half))}
+    assert results[3].verdict == "partly"
+    assert "9 agree, 9 disagree, 0 inconclusive of 18" in results[3].summary
+
+
+READINGS = {
+    "readings": [
+        {"name": "default"},
+        {"name": "heading", "label": "heading vote", "robot": {"council.sigma": 3.0},
+         "applies_to": ["modular"]},
+    ]
+}  # fmt: skip
+
+
+def test_report_matrix_by_readings_fresh_and_stage_tables(experiment, tmp_path: Path) -> None:
+    two = with_overrides(experiment, READINGS)
+    rows = make_rows(two)
+    assert len(rows) == 729 + 3 * 9 * 3 * 3  # modular's 3 lines again under "heading"
+    written = plot_all(two, rows, tmp_path / "img", ["heading"])
+    assert tmp_path / "img" / "paper_fresh_arena1_heading.png" in written
+    text = render_report(two, rows, tmp_path / "img", tmp_path / "r.md", "cmd")
+    assert "| # | claim | default | heading vote |" in text
+    matrix = text[text.index("## The claims by the readings") :]
+    assert matrix.count("| **agrees** (") >= 7  # every claim, both readings
+    assert "## The seven claims: heading vote" in text
+    # learned - fresh is 4 or 6 by seed: seeds 0, 1, 2 give 4, 6, 4
+    assert "| Modular (Δ reward, vectorial actions) | arena1 | +4.7 [+1.8, +7.5]" in text
+    assert "paired t confidence interval" in text
+    assert "| C / (C + P) | 0.167 |" in text
+    assert "paper_fresh_arena2.png" in text and "paper_fresh_arena2_heading.png" in text
+    assert text.count("### Collision stages per method") == 1  # the first reading only

@@ -18,6 +18,7 @@ import pytest
 
 from swarm_rl.experiments.cli import main
 from swarm_rl.experiments.protocol import run_task
+from swarm_rl.experiments.provenance import code_version
 from swarm_rl.experiments.runner import run_sweep
 from swarm_rl.experiments.schema import load_experiment
 from swarm_rl.experiments.store import RESULT_COLUMNS, ResultStore
@@ -86,6 +87,7 @@ def test_end_to_end_results_figures_report(
     names = sorted(p.name for p in figures.glob("*.png"))
     assert names == [
         "tiny_curves_arena1.png",
+        "tiny_fresh_arena1.png",
         "tiny_memory.png",
         "tiny_methods_arena1.png",
         "tiny_rewards_arena1.png",
@@ -97,6 +99,11 @@ def test_end_to_end_results_figures_report(
     assert "### Claim 7" in text and "img/tiny_methods_arena1.png" in text
     # Claims needing arenas or methods this sweep did not run say so.
     assert "**not run**" in text
+    assert "## The claims by the readings" in text and "### Learned minus fresh" in text
+    stored = ResultStore(reference).rows()
+    assert {row["code_version"] for row in stored} == {code_version()}
+    assert all(len(row["config_hash"]) == 16 for row in stored)
+    assert all(row["fresh_pucks"] >= 0 for row in stored if row["method"] == "modular")
 
 
 def test_killed_sweep_resumes(tiny: Path, reference: Path, tmp_path: Path, source_env) -> None:

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swarm_rl.experiments.schema import Experiment
-from swarm_rl.experiments.sweep import Line, lines_of, runs_of_line
+from swarm_rl.experiments.schema import Experiment, Reading
+from swarm_rl.experiments.sweep import Line, expand, lines_of, runs_of_line
 
 __all__ = [
     "METHOD_NAMES",
@@ -22,7 +22,9 @@ __all__ = [
     "convergence_hours",
     "index_rows",
     "label_of",
+    "legacy_rows",
     "line_points",
+    "line_rows",
     "mean_curve",
     "point",
 ]
@@ -65,17 +67,47 @@ def point(robots: int, values: Sequence[float]) -> Point:
     return Point(robots, mean, se, n, tuple(float(v) for v in data))
 
 
+def line_rows(
+    experiment: Experiment,
+    line: Line,
+    arena: str,
+    robots: int,
+    rows: dict[str, dict],
+    reading: Reading | None = None,
+) -> list[dict]:
+    """The finished rows of `line` at one arena and robot count under `reading`, by seed.
+
+    A non-learning run missing from `rows` is looked up under its id of the
+    protocol before the warm-up (`RunSpec.legacy_id`), so older stores still
+    report; `legacy_rows` counts such rows."""
+    found = []
+    for run in runs_of_line(experiment, line, arena, robots, reading):
+        key = run.run_id if run.run_id in rows else run.legacy_id
+        if key in rows:
+            found.append(rows[key])
+    return found
+
+
+def legacy_rows(experiment: Experiment, rows: dict[str, dict]) -> int:
+    """How many of the experiment's runs are found only as rows without a warm-up."""
+    runs = expand(experiment)
+    return sum(run.run_id not in rows and run.legacy_id in rows for run in runs)
+
+
 def line_points(
-    experiment: Experiment, line: Line, arena: str, rows: dict[str, dict], column: str = "pucks"
+    experiment: Experiment,
+    line: Line,
+    arena: str,
+    rows: dict[str, dict],
+    column: str = "pucks",
+    reading: Reading | None = None,
 ) -> list[Point]:
-    """One `Point` per robot count of the sweep that has at least one finished run."""
+    """One `Point` per robot count of the sweep that has at least one finished run
+    with a value in `column` (null values, e.g. an old store's, are left out)."""
     points = []
     for robots in experiment.sweep.robots:
-        values = [
-            rows[run.run_id][column]
-            for run in runs_of_line(experiment, line, arena, robots)
-            if run.run_id in rows
-        ]
+        found = line_rows(experiment, line, arena, robots, rows, reading)
+        values = [row[column] for row in found if row.get(column) is not None]
         if values:
             points.append(point(robots, values))
     return points
@@ -105,17 +137,19 @@ def label_of(line: Line, with_reward: bool = False, with_actions: bool = False) 
 
 
 def mean_curve(
-    experiment: Experiment, line: Line, arena: str, robots: int, rows: dict[str, dict]
+    experiment: Experiment,
+    line: Line,
+    arena: str,
+    robots: int,
+    rows: dict[str, dict],
+    reading: Reading | None = None,
 ) -> tuple[np.ndarray, np.ndarray, int]:
     """Mean and standard error over seeds of the learning curve (pucks per window).
 
     Returns (mean (W,), se (W,), seeds); W is the shortest curve among the seeds.
     """
-    curves = [
-        rows[run.run_id]["curve"]
-        for run in runs_of_line(experiment, line, arena, robots)
-        if run.run_id in rows and rows[run.run_id]["curve"]
-    ]
+    found = line_rows(experiment, line, arena, robots, rows, reading)
+    curves = [row["curve"] for row in found if row["curve"]]
     if not curves:
         return np.zeros(0), np.zeros(0), 0
     width = min(len(c) for c in curves)

@@ -1,303 +1,282 @@
 """The paper's seven claims (SPEC.md, "What the paper reports"), checked on the results.
 
-The paper's plots carry no numbers, so each claim is turned into a rule on
-the means over seeds, stated in the report next to its verdict. "About the
-same" means within `SAME` (15 %) of each other. A verdict is "agrees" when the
-rule holds at every robot count (and arena) it covers, "partly" when it
-holds at at least half of them, "disagrees" otherwise, and "not run" when
-the runs it needs are missing. Differences smaller than two standard errors
-are flagged in the tables: with few seeds they are within noise.
+Each claim is a set of named tests at the points it covers (see
+`swarm_rl.experiments.verdicts` for how tests become a verdict): one-sided
+Welch t-tests for "ahead", TOST equivalence tests (margin 15 % of the
+reference mean) for "about the same", Holm-corrected over each claim's
+points at alpha = 0.05.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from itertools import combinations
 
-from swarm_rl.experiments.analysis import METHOD_NAMES, Point, all_lines, line_points
-from swarm_rl.experiments.schema import Experiment
+from swarm_rl.experiments.analysis import METHOD_NAMES
+from swarm_rl.experiments.schema import Experiment, Reading
+from swarm_rl.experiments.stats import ALPHA, MARGIN, greater
+from swarm_rl.experiments.verdicts import (
+    HEAD_TO_HEAD,
+    Check,
+    ClaimResult,
+    Data,
+    ahead,
+    combine,
+    fmt,
+    judge,
+    same,
+    table,
+    tally,
+    worst,
+)
 
-__all__ = ["SAME", "ClaimResult", "check_claims"]
+__all__ = ["ALPHA", "MARGIN", "ClaimResult", "check_claims"]
 
-SAME = 0.15
-"""Relative difference below which two means count as "about the same"."""
-HEAD_TO_HEAD = ("modular", "random", "dynamic_window", "r_learning", "q_learning_ct")
-
-
-@dataclass(frozen=True)
-class ClaimResult:
-    """One claim: its text, the rule used, the verdict and a markdown table of numbers."""
-
-    number: int
-    claim: str
-    rule: str
-    verdict: str
-    summary: str
-    table: str
-
-
-class Data:
-    """Means per (method, reward, actions, arena) -> {robots: Point}, default variants only."""
-
-    def __init__(self, experiment: Experiment, rows: dict) -> None:
-        self.experiment = experiment
-        self.rows = rows
-        self.lines = {
-            (line.method, line.reward, line.actions): line
-            for line in all_lines(experiment)
-            if line.robot == tuple(sorted(experiment.robot.items())) or not line.learns
-        }
-
-    def get(self, method: str, arena: str, reward: str = "delta") -> dict[int, Point]:
-        """Points of a method (learning methods: `reward`, their own action space)."""
-        learns = method not in ("random", "dynamic_window")
-        actions = "algorithmic" if method == "r_learning_algorithmic" else "vectorial"
-        key = (method, reward, actions) if learns else (method, "none", "none")
-        line = self.lines.get(key)
-        if line is None or arena not in self.experiment.sweep.arenas:
-            return {}
-        return {p.robots: p for p in line_points(self.experiment, line, arena, self.rows)}
+TESTS = (
+    f"Holm-corrected over the points, alpha = {ALPHA}; equivalence margin "
+    f"{MARGIN:.0%} of the reference mean."
+)
 
 
-def _verdict(held: int, total: int) -> str:
-    if total == 0:
-        return "not run"
-    if held == total:
-        return "agrees"
-    return "partly" if 2 * held >= total else "disagrees"
-
-
-def _fmt(p: Point | None) -> str:
-    if p is None:
-        return "–"
-    se = "" if math.isnan(p.se) else f" ± {p.se:.1f}"
-    return f"{p.mean:.1f}{se}"
-
-
-def _noise(a: Point, b: Point) -> str:
-    """A note when |a - b| is under two combined standard errors, or they are unknown."""
-    if math.isnan(a.se) or math.isnan(b.se):
-        return " (one seed: no SE)"
-    return " (within noise)" if abs(a.mean - b.mean) < 2.0 * math.hypot(a.se, b.se) else ""
-
-
-def _table(header: list[str], body: list[list[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(row) + " |" for row in body]
-    return "\n".join(lines)
-
-
-def _methods_table(data: Data, arena: str, counts: list[int], methods=HEAD_TO_HEAD) -> str:
-    series = {m: data.get(m, arena) for m in methods}
-    body = [[str(n)] + [_fmt(series[m].get(n)) for m in methods] for n in counts]
-    return _table(["robots"] + [METHOD_NAMES[m] for m in methods], body)
+def _methods_body(data: Data, arena: str, counts: list[int], status, extra) -> list[list[str]]:
+    series = {m: data.get(arena=arena, method=m) for m in HEAD_TO_HEAD}
+    return [
+        [str(n)]
+        + [fmt(series[m].get(n)) for m in HEAD_TO_HEAD]
+        + extra(n)
+        + [status.get(str(n), "–")]
+        for n in counts
+    ]
 
 
 def claim1(data: Data) -> ClaimResult:
-    counts = [n for n in data.experiment.sweep.robots if n <= 12]
+    counts = [n for n in data.robots if n <= 12]
     series = [data.get(m, "arena1") for m in HEAD_TO_HEAD]
-    held = total = 0
-    spreads = []
+    checks, spreads = [], {}
     for n in counts:
-        means = [s[n].mean for s in series if n in s]
-        if len(means) < len(HEAD_TO_HEAD):
+        points = [s[n] for s in series if n in s]
+        if len(points) < len(HEAD_TO_HEAD):
             continue
-        total += 1
-        spread = (max(means) - min(means)) / max(1e-9, sum(means) / len(means))
-        spreads.append(f"{n}: {100 * spread:.0f} %")
-        held += spread <= SAME
+        reference = sum(p.mean for p in points) / len(points)
+        spreads[n] = (max(p.mean for p in points) - min(p.mean for p in points)) / max(
+            1e-9, reference
+        )
+        checks += [same(str(n), a, b, reference) for a, b in combinations(points, 2)]
+    verdict, status, p_for = judge(checks)
+    spread = ", ".join(f"{n}: {100 * v:.0f} %" for n, v in spreads.items())
+    body = _methods_body(
+        data, "arena1", [n for n in counts if n in spreads], status,
+        lambda n: [f"{100 * spreads[n]:.0f} %", worst(p_for, checks, str(n))],
+    )  # fmt: skip
+    header = ["robots", *(METHOD_NAMES[m] for m in HEAD_TO_HEAD), "spread", "max p", "point"]
     return ClaimResult(
         1,
         "Arena 1, up to 12 robots: all methods about the same.",
-        f"(max - min) / mean of the five methods' means <= {SAME:.0%} at each robot count <= 12.",
-        _verdict(held, total),
-        "spread " + ", ".join(spreads) if spreads else "no data",
-        _methods_table(data, "arena1", counts),
+        "At each robot count <= 12 every pair of the five methods equivalent (TOST, margin "
+        f"{MARGIN:.0%} of the five methods' mean); " + TESTS,
+        verdict,
+        f"{tally(status)} points; spread (max - min) / mean: {spread or 'no data'}",
+        table(header, body),
+        f"spread {spread}" if spread else "",
     )
 
 
 def claim2(data: Data) -> ClaimResult:
-    counts = [n for n in data.experiment.sweep.robots if n >= 28]
+    counts = [n for n in data.robots if n >= 28]
     r = data.get("r_learning", "arena1")
     others = [data.get(m, "arena1") for m in HEAD_TO_HEAD if m != "r_learning"]
-    held = total = 0
-    notes = []
+    checks, gaps = [], {}
     for n in counts:
         if n not in r or any(n not in s for s in others):
             continue
-        total += 1
-        best = max((s[n] for s in others), key=lambda p: p.mean)
-        ahead = r[n].mean > best.mean
-        held += ahead
-        noise = _noise(r[n], best)
-        notes.append(f"{n}: {r[n].mean - best.mean:+.1f}{noise}")
+        checks += [ahead(str(n), r[n], s[n]) for s in others]
+        gaps[n] = r[n].mean - max(s[n].mean for s in others)
+    verdict, status, p_for = judge(checks)
+    gap = ", ".join(f"{n}: {v:+.0f}" for n, v in gaps.items())
+    body = _methods_body(
+        data, "arena1", list(gaps), status,
+        lambda n: [f"{gaps[n]:+.1f}", worst(p_for, checks, str(n))],
+    )  # fmt: skip
+    header = ["robots", *(METHOD_NAMES[m] for m in HEAD_TO_HEAD), "R - best", "max p", "point"]
     return ClaimResult(
         2,
         "Arena 1, 28 robots and more: R-learning ahead.",
-        "R-learning's mean above every other method's at each robot count >= 28.",
-        _verdict(held, total),
-        "R-learning minus the best other: " + ", ".join(notes) if notes else "no data",
-        _methods_table(data, "arena1", counts),
+        "At each robot count >= 28 R-learning ahead of each other method (one-sided Welch "
+        "t-test); " + TESTS,
+        verdict,
+        f"{tally(status)} points; R-learning minus the best other: {gap or 'no data'}",
+        table(header, body),
+        f"R - best {gap}" if gap else "",
     )
+
+
+def _pairwise(data: Data, pairs, test, reference) -> tuple[list[Check], list[tuple]]:
+    """Checks of (label, a-series, b-series) pairs at every robot count both have."""
+    checks, found = [], []
+    for label, a, b in pairs:
+        for n in data.robots:
+            if n in a and n in b:
+                point = f"{label}, {n}"
+                checks.append(test(point, a[n], b[n], reference(a[n], b[n])))
+                found.append((point, label, n, a[n], b[n]))
+    return checks, found
+
+
+def _pair_table(found, status, p_for, checks, names: tuple[str, str], ratio=False) -> str:
+    body = []
+    for point, label, n, a, b in found:
+        diff = a.mean / b.mean if ratio and b.mean else (a.mean - b.mean) / max(1e-9, b.mean)
+        shown = f"{diff:.2f}" if ratio else f"{100 * diff:+.0f} %"
+        body.append(
+            [label, str(n), fmt(a), fmt(b), shown, worst(p_for, checks, point), status[point]]
+        )
+    header = ["where", "robots", *names, "ratio" if ratio else "difference", "max p", "point"]
+    return table(header, body)
+
+
+def _range(found, ratio=False) -> str:
+    values = [
+        a.mean / b.mean if ratio else (a.mean - b.mean) / b.mean for *_, a, b in found if b.mean
+    ]
+    if not values:
+        return ""
+    if ratio:
+        return f"ratio {min(values):.2f}..{max(values):.2f}"
+    return f"{100 * min(values):+.0f}..{100 * max(values):+.0f} %"
 
 
 def claim3(data: Data) -> ClaimResult:
-    held = total = 0
-    body = []
-    for arena in ("arena1", "arena2"):
-        m, d = data.get("modular", arena), data.get("dynamic_window", arena)
-        for n in data.experiment.sweep.robots:
-            if n in m and n in d:
-                total += 1
-                gap = (m[n].mean - d[n].mean) / max(1e-9, d[n].mean)
-                held += abs(gap) <= SAME
-                body.append([arena, str(n), _fmt(m[n]), _fmt(d[n]), f"{100 * gap:+.0f} %"])
+    pairs = [
+        (a, data.get("modular", a), data.get("dynamic_window", a)) for a in ("arena1", "arena2")
+    ]
+    checks, found = _pairwise(data, pairs, same, lambda a, b: b.mean)
+    verdict, status, p_for = judge(checks)
     return ClaimResult(
         3,
         "Modular about equal to dynamic window (arenas 1 and 2).",
-        f"|modular - dynamic window| / dynamic window <= {SAME:.0%} at each arena and count.",
-        _verdict(held, total),
-        f"within {SAME:.0%} at {held} of {total} points",
-        _table(["arena", "robots", "Modular", "Dynamic window", "difference"], body),
+        "At each arena (1, 2) and robot count modular equivalent to dynamic window (TOST, "
+        f"margin {MARGIN:.0%} of dynamic window's mean); " + TESTS,
+        verdict,
+        f"{tally(status)} points; modular vs dynamic window {_range(found)}",
+        _pair_table(found, status, p_for, checks, ("Modular", "Dynamic window")),
+        _range(found),
     )
+
+
+def _ahead_test(point, a, b, _reference) -> Check:
+    return ahead(point, a, b)
 
 
 def claim4(data: Data) -> ClaimResult:
-    held = total = 0
-    ratios, body = [], []
-    for method in HEAD_TO_HEAD:
-        a1, a2 = data.get(method, "arena1"), data.get(method, "arena2")
-        for n in data.experiment.sweep.robots:
-            if n in a1 and n in a2:
-                total += 1
-                held += a2[n].mean < a1[n].mean
-                ratio = a1[n].mean / a2[n].mean if a2[n].mean > 0 else math.inf
-                ratios.append(ratio)
-                body.append(
-                    [METHOD_NAMES[method], str(n), _fmt(a1[n]), _fmt(a2[n]), f"{ratio:.2f}"]
-                )
-    top = f"largest arena 1 / arena 2 ratio {max(ratios):.2f} (paper: up to 2.5)" if ratios else ""
+    pairs = [(METHOD_NAMES[m], data.get(m, "arena1"), data.get(m, "arena2")) for m in HEAD_TO_HEAD]
+    checks, found = _pairwise(data, pairs, _ahead_test, lambda a, b: 0.0)
+    verdict, status, p_for = judge(checks)
+    ratios = _range(found, ratio=True)
     return ClaimResult(
         4,
         "Arena 2 is harder: up to 2.5 times fewer pucks than arena 1.",
-        "Arena 2's mean below arena 1's for each method and count; the largest ratio is shown.",
-        _verdict(held, total),
-        f"fewer in arena 2 at {held} of {total} points; {top}",
-        _table(["method", "robots", "arena 1", "arena 2", "arena 1 / arena 2"], body),
+        "For each method and robot count arena 1 ahead of arena 2 (one-sided Welch t-test); "
+        "the arena 1 / arena 2 ratios are shown (paper: up to 2.5); " + TESTS,
+        verdict,
+        f"{tally(status)} points; arena 1 / arena 2 {ratios}",
+        _pair_table(found, status, p_for, checks, ("arena 1", "arena 2"), ratio=True),
+        ratios,
     )
+
+
+def _parts(number, claim, rule, parts) -> ClaimResult:
+    """A claim of several parts: (name, checks, found, names, ratio) each."""
+    verdicts, summaries, tables, keys = [], [], [], []
+    for name, checks, found, names, ratio in parts:
+        verdict, status, p_for = judge(checks)
+        verdicts.append(verdict)
+        summaries.append(f"{name}: {verdict} ({tally(status)})")
+        keys.append(f"{name} {verdict}")
+        if found:
+            tables.append(
+                f"*{name}*\n\n" + _pair_table(found, status, p_for, checks, names, ratio)
+            )
+    return ClaimResult(
+        number, claim, rule, combine(verdicts), "; ".join(summaries), "\n\n".join(tables),
+        "; ".join(keys),
+    )  # fmt: skip
 
 
 def claim5(data: Data) -> ClaimResult:
-    easier = beats_random = below_dw = 0
-    easier_n = points = 0
-    body = []
-    for n in data.experiment.sweep.robots:
-        m3, r3, d3 = (
-            data.get(x, "arena3").get(n) for x in ("modular", "random", "dynamic_window")
-        )
-        for method in HEAD_TO_HEAD:
-            a1, a3 = data.get(method, "arena1").get(n), data.get(method, "arena3").get(n)
-            if a1 and a3:
-                easier_n += 1
-                easier += a3.mean > a1.mean
-        if m3 and r3 and d3:
-            points += 1
-            beats_random += m3.mean > r3.mean
-            below_dw += m3.mean < d3.mean
-            body.append([str(n), _fmt(m3), _fmt(r3), _fmt(d3)])
-    parts = [
-        _verdict(easier, easier_n),
-        _verdict(beats_random, points),
-        _verdict(below_dw, points),
+    easier = [
+        (METHOD_NAMES[m], data.get(m, "arena3"), data.get(m, "arena1")) for m in HEAD_TO_HEAD
     ]
-    verdict = (
-        "not run"
-        if "not run" in parts
-        else (
-            "agrees"
-            if all(p == "agrees" for p in parts)
-            else "disagrees"
-            if all(p == "disagrees" for p in parts)
-            else "partly"
-        )
-    )
-    return ClaimResult(
+    m3, r3, d3 = (data.get(m, "arena3") for m in ("modular", "random", "dynamic_window"))
+    parts = [
+        _part(data, "arena 3 > arena 1", easier, _ahead_test, ("arena 3", "arena 1"), True),
+        _part(data, "modular > random", [("arena3", m3, r3)], _ahead_test, ("Modular", "Random")),
+        _part(
+            data, "dynamic window > modular", [("arena3", d3, m3)], _ahead_test,
+            ("Dynamic window", "Modular"),
+        ),
+    ]  # fmt: skip
+    return _parts(
         5,
         "Arena 3 is easier than arena 1; there modular beats random, not dynamic window.",
-        "Three parts: arena 3's mean above arena 1's (each method and count); in arena 3 "
-        "modular above random; in arena 3 modular below dynamic window (each count).",
-        verdict,
-        f"arena 3 > arena 1 at {easier} of {easier_n}; modular > random at {beats_random} "
-        f"of {points}; modular < dynamic window at {below_dw} of {points}",
-        _table(
-            ["robots", "Modular (arena 3)", "Random (arena 3)", "Dynamic window (arena 3)"], body
-        ),
+        "Three parts, each by one-sided Welch t-tests at each robot count: arena 3 ahead of "
+        "arena 1 (each method); in arena 3 modular ahead of random; in arena 3 dynamic window "
+        "ahead of modular. " + TESTS,
+        parts,
+    )
+
+
+def _part(data: Data, name: str, pairs, test, names, ratio: bool = False) -> tuple:
+    """One part of a claim: (name, checks, found, names, ratio); the second series of
+    each pair is the reference of `test`'s margin."""
+    return (name, *_pairwise(data, pairs, test, lambda a, b: b.mean), names, ratio)
+
+
+def _falls(point, omega, delta, reference) -> Check:
+    """Omega more than the margin below delta, and its opposite."""
+    margin = MARGIN * abs(reference)
+    return Check(
+        point,
+        greater(delta.values, omega.values, margin),
+        greater(omega.values, delta.values, -margin),
     )
 
 
 def claim6(data: Data) -> ClaimResult:
-    body = []
-    ratio: dict[str, list[float]] = {"modular": [], "r_learning": []}
-    for method in ratio:
-        for arena in data.experiment.sweep.arenas:
-            d, o = data.get(method, arena, "delta"), data.get(method, arena, "omega")
-            for n in data.experiment.sweep.robots:
-                if n in d and n in o and d[n].mean > 0:
-                    ratio[method].append(o[n].mean / d[n].mean)
-                    body.append(
-                        [
-                            METHOD_NAMES[method],
-                            arena,
-                            str(n),
-                            _fmt(d[n]),
-                            _fmt(o[n]),
-                            f"{o[n].mean / d[n].mean:.2f}",
-                        ]
-                    )
-    mean = {k: sum(v) / len(v) for k, v in ratio.items() if v}
-    if len(mean) < 2:
-        verdict, summary = "not run", "no data"
-    else:
-        keeps = mean["modular"] >= 1 - SAME
-        falls = mean["r_learning"] < 1 - SAME
-        verdict = "agrees" if keeps and falls else "partly" if keeps or falls else "disagrees"
-        summary = (
-            f"mean omega / delta ratio: modular {mean['modular']:.2f}, "
-            f"R-learning {mean['r_learning']:.2f}"
-        )
-    return ClaimResult(
+    arenas = data.experiment.sweep.arenas
+    series = {
+        m: [(a, data.get(m, a, "omega"), data.get(m, a, "delta")) for a in arenas]
+        for m in ("modular", "r_learning")
+    }
+    names = ("omega", "delta")
+    parts = [
+        _part(data, "modular keeps", series["modular"], same, names, True),
+        _part(data, "R-learning falls", series["r_learning"], _falls, names, True),
+    ]
+    return _parts(
         6,
         "With omega instead of delta, modular keeps its performance; R-learning falls sharply.",
-        f"Mean over arenas and counts of omega / delta: modular's >= {1 - SAME:.2f} and "
-        f"R-learning's < {1 - SAME:.2f}.",
-        verdict,
-        summary,
-        _table(["method", "arena", "robots", "delta", "omega", "omega / delta"], body),
+        "Two parts at each arena and robot count: modular with omega equivalent to modular with "
+        f"delta (TOST); R-learning with omega more than {MARGIN:.0%} of its delta mean below "
+        "it (one-sided Welch t-test, shifted by the margin). " + TESTS,
+        parts,
     )
 
 
 def claim7(data: Data) -> ClaimResult:
-    held = total = 0
-    body = []
-    for arena in data.experiment.sweep.arenas:
-        v, a = data.get("r_learning", arena), data.get("r_learning_algorithmic", arena)
-        for n in data.experiment.sweep.robots:
-            if n in v and n in a:
-                total += 1
-                held += v[n].mean > a[n].mean
-                noise = _noise(v[n], a[n])
-                body.append(
-                    [arena, str(n), _fmt(v[n]), _fmt(a[n]), f"{v[n].mean - a[n].mean:+.1f}{noise}"]
-                )
+    arenas = data.experiment.sweep.arenas
+    pairs = [(a, data.get("r_learning", a), data.get("r_learning_algorithmic", a)) for a in arenas]
+    checks, found = _pairwise(data, pairs, _ahead_test, lambda a, b: 0.0)
+    verdict, status, p_for = judge(checks)
     return ClaimResult(
         7,
         "Vectorial actions beat algorithmic ones.",
-        "R-learning with vectorial actions above R-learning with algorithmic actions "
-        "(Repel, Dynamic Window, Aggression) at each arena and count.",
-        _verdict(held, total),
-        f"vectorial ahead at {held} of {total} points",
-        _table(["arena", "robots", "vectorial", "algorithmic", "difference"], body),
+        "At each arena and robot count R-learning with vectorial actions ahead of R-learning "
+        "with algorithmic actions (Repel, Dynamic Window, Aggression; one-sided Welch t-test); "
+        + TESTS,
+        verdict,
+        f"{tally(status)} points; vectorial vs algorithmic {_range(found)}",
+        _pair_table(found, status, p_for, checks, ("vectorial", "algorithmic")),
+        _range(found),
     )
 
 
@@ -312,12 +291,15 @@ CLAIMS: tuple[Callable[[Data], ClaimResult], ...] = (
 )
 
 
-def check_claims(experiment: Experiment, rows: dict) -> list[ClaimResult]:
-    """Every claim, checked on `rows` (the store's rows by run id)."""
-    data = Data(experiment, rows)
+def check_claims(
+    experiment: Experiment, rows: dict, reading: Reading | None = None
+) -> list[ClaimResult]:
+    """Every claim, checked on `rows` (the store's rows by run id) under `reading`
+    (None: the experiment's first reading)."""
+    data = Data(experiment, rows, reading)
     results = [claim(data) for claim in CLAIMS]
     return [
-        replace(r, summary="the runs this claim needs are missing")
+        ClaimResult(r.number, r.claim, r.rule, r.verdict, "the runs it needs are missing", "", "")
         if r.verdict == "not run"
         else r
         for r in results

@@ -112,6 +112,10 @@ def _plots(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="swarm_rl.experiments plots", description="Figures.")
     parser.add_argument("results", help="results directory")
     parser.add_argument("--figures", default=None, help="output directory (default: DIR/figures)")
+    parser.add_argument(
+        "--reading", action="append", default=None, metavar="NAME",
+        help="only this reading's figures (repeatable; default: every reading)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     from swarm_rl.experiments.analysis import index_rows
     from swarm_rl.experiments.plots import plot_all
@@ -119,7 +123,7 @@ def _plots(argv: list[str]) -> int:
     experiment = _stored(args.results)
     rows = index_rows(ResultStore(args.results).rows())
     out = Path(args.figures or Path(args.results) / "figures")
-    written = plot_all(experiment, rows, out)
+    written = plot_all(experiment, rows, out, args.reading)
     print(f"{len(written)} figures in {out}")
     return 0
 
@@ -134,6 +138,10 @@ def _report(argv: list[str]) -> int:
         "--probe", action="append", default=[], help="results directory of a learning-curve "
         "probe whose curves the report shows too (repeatable)",
     )  # fmt: skip
+    parser.add_argument(
+        "--reading", action="append", default=None, metavar="NAME",
+        help="report only this reading (repeatable; default: every reading, the first in full)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     from swarm_rl.experiments.analysis import index_rows
     from swarm_rl.experiments.report import render_report
@@ -146,7 +154,7 @@ def _report(argv: list[str]) -> int:
         f"python -m swarm_rl.experiments run {shlex.quote(args.results)}/experiment.json"
     )
     probes = [(_stored(d), index_rows(ResultStore(d).rows())) for d in args.probe]
-    text = render_report(experiment, rows, figures, output, command, probes)
+    text = render_report(experiment, rows, figures, output, command, probes, args.reading)
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(text)
     print(f"report: {output} ({len(rows)} runs)")

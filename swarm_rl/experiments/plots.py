@@ -1,5 +1,7 @@
 """The figures (PNG, matplotlib's Agg backend): the paper's comparisons per arena,
-the learning curves, and the memory table.
+the learning curves (with the fresh-table evaluation beside them), learned vs
+fresh tables, and the memory table; per reading (the first reading's files
+have no suffix, the others' end in ``_<reading>``).
 
 Every figure is drawn from the results store and the experiment file alone;
 a robot count with no finished run is left out of its line, and a figure
@@ -23,10 +25,18 @@ from swarm_rl.experiments.analysis import (
     mean_curve,
 )
 from swarm_rl.experiments.memory import memory_rows
-from swarm_rl.experiments.schema import Comparison, Experiment
+from swarm_rl.experiments.schema import Comparison, Experiment, Reading
 from swarm_rl.experiments.sweep import lines_of
 
-__all__ = ["ARENA_NAMES", "comparison_figure", "curves_figure", "memory_figure", "plot_all"]
+__all__ = [
+    "ARENA_NAMES",
+    "comparison_figure",
+    "curves_figure",
+    "fresh_figure",
+    "memory_figure",
+    "plot_all",
+    "suffix",
+]
 
 ARENA_NAMES = {
     "arena1": "Arena 1 (base in the centre)",
@@ -36,8 +46,24 @@ ARENA_NAMES = {
 DPI = 110
 
 
+def suffix(experiment: Experiment, reading: Reading | None) -> str:
+    """File-name suffix of a reading's figures: none for the first (reference) reading."""
+    if reading is None or reading.name == experiment.readings[0].name:
+        return ""
+    return f"_{reading.name}"
+
+
+def _subtitle(reading: Reading | None) -> str:
+    return "" if reading is None or reading.name == "default" else f"; reading: {reading.title}"
+
+
 def comparison_figure(
-    experiment: Experiment, comparison: Comparison, arena: str, rows: dict, path: Path
+    experiment: Experiment,
+    comparison: Comparison,
+    arena: str,
+    rows: dict,
+    path: Path,
+    reading: Reading | None = None,
 ) -> bool:
     """Pucks delivered vs robots, one line per method; False if there was no data."""
     lines = lines_of(experiment, comparison)
@@ -47,7 +73,7 @@ def comparison_figure(
     seeds = set()
     drawn = False
     for index, line in enumerate(lines):
-        points = line_points(experiment, line, arena, rows)
+        points = line_points(experiment, line, arena, rows, reading=reading)
         if not points:
             continue
         drawn = True
@@ -69,7 +95,8 @@ def comparison_figure(
         shown = f"{min(seeds)}" if min(seeds) == max(seeds) else f"{min(seeds)}-{max(seeds)}"
         axes.set_title(
             f"{comparison.title or comparison.name}\n{ARENA_NAMES.get(arena, arena)}; "
-            f"mean ± SE over {shown} seeds; learning {experiment.protocol.learning_hours:g} h",
+            f"mean ± SE over {shown} seeds; learning {experiment.protocol.learning_hours:g} h"
+            + _subtitle(reading),
             fontsize=9,
         )
         figure.tight_layout()
@@ -79,8 +106,11 @@ def comparison_figure(
     return drawn
 
 
-def curves_figure(experiment: Experiment, arena: str, rows: dict, path: Path) -> bool:
-    """Learning curves of every learning line, one panel per robot count."""
+def curves_figure(
+    experiment: Experiment, arena: str, rows: dict, path: Path, reading: Reading | None = None
+) -> bool:
+    """Learning curves of every learning line, one panel per robot count; beside each,
+    dashed, the fresh-table evaluation's pucks per window (its pucks scaled to a window)."""
     lines = [line for line in all_lines(experiment) if line.learns]
     counts = list(experiment.sweep.robots)
     columns = min(3, len(counts))
@@ -88,18 +118,25 @@ def curves_figure(experiment: Experiment, arena: str, rows: dict, path: Path) ->
     figure, grid = plt.subplots(
         rows_n, columns, figsize=(4.2 * columns, 3.0 * rows_n), squeeze=False, sharex=True
     )
-    window_h = experiment.protocol.curve_window_minutes / 60.0
+    protocol = experiment.protocol
+    window_h = protocol.curve_window_minutes / 60.0
+    per_window = protocol.curve_window_minutes / protocol.evaluation_minutes
     drawn = False
     for panel, robots in enumerate(counts):
         axes = grid[panel // columns][panel % columns]
-        for line in lines:
-            mean, se, n = mean_curve(experiment, line, arena, robots, rows)
+        for index, line in enumerate(lines):
+            mean, se, n = mean_curve(experiment, line, arena, robots, rows, reading)
             if n == 0:
                 continue
             drawn = True
             hours = [(i + 1) * window_h for i in range(mean.size)]
-            axes.plot(hours, mean, label=label_of(line, True, False))
-            axes.fill_between(hours, mean - se, mean + se, alpha=0.2)
+            colour = f"C{index % 10}"
+            axes.plot(hours, mean, color=colour, label=label_of(line, True, False))
+            axes.fill_between(hours, mean - se, mean + se, color=colour, alpha=0.2)
+            fresh = line_points(experiment, line, arena, rows, "fresh_pucks", reading)
+            level = [p.mean * per_window for p in fresh if p.robots == robots]
+            if level:
+                axes.axhline(level[0], color=colour, linestyle="--", linewidth=1)
         axes.set_title(f"{robots} robots", fontsize=9)
         axes.grid(alpha=0.3)
     for panel in range(len(counts), rows_n * columns):
@@ -107,8 +144,53 @@ def curves_figure(experiment: Experiment, arena: str, rows: dict, path: Path) ->
     if drawn:
         grid[0][0].legend(fontsize=7)
         figure.supxlabel("Simulated hours of learning")
-        figure.supylabel(f"Pucks per {experiment.protocol.curve_window_minutes:g} min")
-        figure.suptitle(f"Learning curves, {ARENA_NAMES.get(arena, arena)} (mean ± SE)")
+        figure.supylabel(f"Pucks per {protocol.curve_window_minutes:g} min")
+        figure.suptitle(
+            f"Learning curves, {ARENA_NAMES.get(arena, arena)} (mean ± SE; dashed: fresh "
+            f"tables' evaluation){_subtitle(reading)}",
+            fontsize=10,
+        )
+        figure.tight_layout()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figure.savefig(path, dpi=DPI)
+    plt.close(figure)
+    return drawn
+
+
+def fresh_figure(
+    experiment: Experiment, arena: str, rows: dict, path: Path, reading: Reading | None = None
+) -> bool:
+    """Evaluation pucks with learned (solid) and fresh (dashed) tables vs robots, per
+    learning line; False if there was no fresh arm."""
+    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    drawn = False
+    lines = [line for line in all_lines(experiment) if line.learns]
+    for index, line in enumerate(lines):
+        fresh = line_points(experiment, line, arena, rows, "fresh_pucks", reading)
+        if not fresh:
+            continue
+        drawn = True
+        learned = line_points(experiment, line, arena, rows, "pucks", reading)
+        colour, label = f"C{index % 10}", label_of(line, True, True)
+        for points, style, name in ((learned, "-", "learned"), (fresh, "--", "fresh")):
+            axes.errorbar(
+                [p.robots for p in points],
+                [p.mean for p in points],
+                yerr=[0.0 if math.isnan(p.se) else p.se for p in points],
+                color=colour, linestyle=style, marker="o" if style == "-" else "x",
+                capsize=2, label=f"{label}, {name}",
+            )  # fmt: skip
+    if drawn:
+        axes.set_xlabel("Number of robots")
+        axes.set_ylabel(f"Pucks delivered in {experiment.protocol.evaluation_minutes:g} min")
+        axes.set_xticks(list(experiment.sweep.robots))
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=6, ncol=2)
+        axes.set_title(
+            f"Learned vs fresh tables, {ARENA_NAMES.get(arena, arena)} (mean ± SE; learning "
+            f"{experiment.protocol.learning_hours:g} h){_subtitle(reading)}",
+            fontsize=9,
+        )
         figure.tight_layout()
         path.parent.mkdir(parents=True, exist_ok=True)
         figure.savefig(path, dpi=DPI)
@@ -136,18 +218,24 @@ def memory_figure(experiment: Experiment, rows: dict, path: Path) -> bool:
     return True
 
 
-def plot_all(experiment: Experiment, rows: dict, out: Path) -> list[Path]:
-    """Every figure into directory `out`; returns the files written."""
+def plot_all(
+    experiment: Experiment, rows: dict, out: Path, readings: list[str] | None = None
+) -> list[Path]:
+    """Every figure of every reading (or of `readings`) into `out`; the files written."""
     written = []
-    for comparison in experiment.comparisons:
-        for arena in experiment.sweep.arenas:
-            path = out / f"{experiment.name}_{comparison.name}_{arena}.png"
-            if comparison_figure(experiment, comparison, arena, rows, path):
-                written.append(path)
-    for arena in experiment.sweep.arenas:
-        path = out / f"{experiment.name}_curves_{arena}.png"
-        if curves_figure(experiment, arena, rows, path):
-            written.append(path)
+    chosen = [experiment.reading(name) for name in readings] if readings else None
+    for reading in chosen or experiment.readings:
+        tail = suffix(experiment, reading)
+        for comparison in experiment.comparisons:
+            for arena in experiment.sweep.arenas:
+                path = out / f"{experiment.name}_{comparison.name}_{arena}{tail}.png"
+                if comparison_figure(experiment, comparison, arena, rows, path, reading):
+                    written.append(path)
+        for kind, draw in (("curves", curves_figure), ("fresh", fresh_figure)):
+            for arena in experiment.sweep.arenas:
+                path = out / f"{experiment.name}_{kind}_{arena}{tail}.png"
+                if draw(experiment, arena, rows, path, reading):
+                    written.append(path)
     path = out / f"{experiment.name}_memory.png"
     if memory_figure(experiment, rows, path):
         written.append(path)

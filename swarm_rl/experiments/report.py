@@ -18,12 +18,20 @@ from swarm_rl.experiments.analysis import (
     all_lines,
     convergence_hours,
     label_of,
+    legacy_rows,
     line_points,
     mean_curve,
 )
-from swarm_rl.experiments.claims import SAME, check_claims
+from swarm_rl.experiments.claims import ALPHA, MARGIN, ClaimResult
 from swarm_rl.experiments.memory import ROBOT_RAM_BYTES, memory_rows
-from swarm_rl.experiments.schema import Experiment
+from swarm_rl.experiments.plots import suffix
+from swarm_rl.experiments.schema import Experiment, Reading
+from swarm_rl.experiments.sections import (
+    claims_by_reading,
+    fresh_section,
+    matrix_section,
+    stages_section,
+)
 from swarm_rl.experiments.sweep import expand, lines_of
 
 __all__ = ["render_report"]
@@ -37,7 +45,8 @@ def _table(header: list[str], body: list[list[str]]) -> str:
 
 def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]:
     runs = expand(experiment)
-    done = [run for run in runs if run.run_id in rows]
+    done = [run for run in runs if run.run_id in rows or run.legacy_id in rows]
+    legacy = legacy_rows(experiment, rows)
     learning = [run for run in done if run.learns]
     steps = sum(run.robot_steps for run in done)
     sweep, protocol = experiment.sweep, experiment.protocol
@@ -48,10 +57,15 @@ def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]
         f"- Experiment `{experiment.name}`: {experiment.description}".rstrip(),
         f"- Arenas: {', '.join(sweep.arenas)}; robots: {', '.join(map(str, sweep.robots))}; "
         f"seeds: {seeds[0]}..{seeds[-1]} ({len(seeds)}).",
-        f"- Protocol: {protocol.learning_hours:g} simulated hours of learning (learning methods "
-        f"only), then learning off and {protocol.evaluation_minutes:g} simulated minutes of "
-        "evaluation in the same world (no reset between the phases); the metric is the "
-        "pucks delivered during the evaluation.",
+        f"- Protocol: {protocol.learning_hours:g} simulated hours of learning (the fixed "
+        "methods run the same time as a warm-up: nothing learns, the world runs), then "
+        f"learning off and {protocol.evaluation_minutes:g} simulated minutes of evaluation "
+        "in the same world (no reset between the phases); the metric is the pucks "
+        "delivered during the evaluation. For each learning method the evaluation is run "
+        "twice from identical copies of the world and robots at the end of learning: with "
+        "the learned tables and with fresh (untrained) ones (the *fresh* control).",
+        f"- Readings: {', '.join(f'`{r.name}`' for r in experiment.readings)}.",
+        f"- Code versions of the rows: {_versions(done, rows)}.",
         f"- Runs finished: {len(done)} of {len(runs)} ({len(learning)} with a learning phase), "
         f"{steps / 1e9:.2f} billion robot-steps.",
         f"- Made with `{command}`. Sweeps resume: the same command with more seeds "
@@ -66,6 +80,12 @@ def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]
             f"- Settings changed for every run: world {experiment.world or '{}'}, "
             f"robot {experiment.robot or '{}'}."
         )
+    if legacy:
+        out.append(
+            f"- **{legacy} runs of the fixed methods come from the protocol before the "
+            "warm-up** (their evaluation started from a fresh world, the learners' after "
+            "the learning phase); rerun them to compare like with like."
+        )
     if len(done) < len(runs):
         out.append(
             f"- **{len(runs) - len(done)} runs are missing**; their points are left "
@@ -74,17 +94,29 @@ def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]
     return [*out, ""]
 
 
-def _claims(experiment: Experiment, rows: dict) -> list[str]:
-    results = check_claims(experiment, rows)
+def _versions(done, rows: dict) -> str:
+    keys = [run.run_id if run.run_id in rows else run.legacy_id for run in done]
+    found = sorted({str(rows[key].get("code_version") or "unrecorded") for key in keys})
+    return ", ".join(f"`{v}`" for v in found) if found else "none"
+
+
+def _claims(reading: Reading, results: list[ClaimResult], full: bool) -> list[str]:
     out = [
-        "## The seven claims",
+        f"## The seven claims: {reading.title}",
         "",
         'Each claim of the paper (SPEC.md, "What the paper reports"; its plots carry no '
-        f'numbers) is turned into a rule on the means over seeds. "About the same" is '
-        f"within {SAME:.0%}. A verdict is *agrees* when the rule holds at every point it "
-        "covers, *partly* at half of them or more, *disagrees* otherwise. Means are given "
-        '± one standard error; "(within noise)" marks a difference under two standard '
-        "errors.",
+        "numbers) is tested at each point (arena and robot count) it covers, on the "
+        'per-seed pucks: "A ahead of B" by a one-sided Welch t-test (H1: mean A > mean '
+        'B), "A about the same as B" by an equivalence test (TOST: two one-sided Welch '
+        f"tests, margin {MARGIN:.0%} of the reference mean). The p-values of a claim are "
+        f"Holm-corrected over its points and read at alpha = {ALPHA}. A point *agrees* "
+        "when every test of the claim there is significant, *disagrees* when a test of "
+        "the opposite is (B ahead of A; A and B apart by more than the margin), and is "
+        "*inconclusive* otherwise (not enough evidence either way). Verdict: *agrees* "
+        "(every point agrees), *partly* (some do), *disagrees* (none agrees, some "
+        "disagree), *inconclusive* (no point either way), *not run*. Means ± one "
+        'standard error; "max p": the largest adjusted p-value of the claim\'s tests '
+        "at the point.",
         "",
         _table(
             ["#", "claim", "verdict", "numbers"],
@@ -92,6 +124,8 @@ def _claims(experiment: Experiment, rows: dict) -> list[str]:
         ),
         "",
     ]
+    if not full:
+        return out
     for result in results:
         out += [
             f"### Claim {result.number}: {result.claim}",
@@ -142,9 +176,14 @@ def _sigma(experiment: Experiment, rows: dict) -> list[str]:
     ]
 
 
-def _curve_cell(mean, window_h: float) -> str:
+def _curve_cell(mean, window_h: float, fresh: float | None) -> str:
     if mean.size == 0:
         return "–"
+    tail = "" if fresh is None else f"; fresh {fresh:.0f}"
+    return _trend(mean, window_h) + tail
+
+
+def _trend(mean, window_h: float) -> str:
     # Fewer than 8 windows are too few to place a plateau; show the trend only.
     hours = convergence_hours(mean, window_h) if mean.size >= 8 else math.nan
     quarter = max(2, mean.size // 4) if mean.size >= 4 else 1
@@ -155,12 +194,20 @@ def _curve_cell(mean, window_h: float) -> str:
 
 
 def _curves(experiment: Experiment, rows: dict, figures: str, heading: str) -> list[str]:
-    window_h = experiment.protocol.curve_window_minutes / 60.0
+    protocol = experiment.protocol
+    window_h = protocol.curve_window_minutes / 60.0
+    per_window = protocol.curve_window_minutes / protocol.evaluation_minutes
     body = []
     for line in (line for line in all_lines(experiment) if line.learns):
         for arena in experiment.sweep.arenas:
+            fresh = {
+                p.robots: p.mean * per_window
+                for p in line_points(experiment, line, arena, rows, "fresh_pucks")
+            }
             cells = [
-                _curve_cell(mean_curve(experiment, line, arena, n, rows)[0], window_h)
+                _curve_cell(
+                    mean_curve(experiment, line, arena, n, rows)[0], window_h, fresh.get(n)
+                )
                 for n in experiment.sweep.robots
             ]
             if any(c != "–" for c in cells):
@@ -176,7 +223,9 @@ def _curves(experiment: Experiment, rows: dict, figures: str, heading: str) -> l
         "and the last quarter of the learning phase (at least two windows each), and, for "
         "curves of 8 windows or more, the simulated hours after which the curve stays "
         "within 10 % of its plateau (the mean of its last quarter; three-window running "
-        'mean; "not yet": still moving at the end).',
+        'mean; "not yet": still moving at the end); "fresh": the fresh-table evaluation\'s '
+        "pucks per window (its pucks scaled to one window), the baseline learning has to "
+        "beat; dashed in the figures.",
         "",
     ]
     if body:
@@ -205,13 +254,14 @@ def _memory(experiment: Experiment, rows: dict, figures: str) -> list[str]:
     return out
 
 
-def _figures(experiment: Experiment, figures: str) -> list[str]:
-    out = ["## Figures", ""]
+def _figures(experiment: Experiment, figures: str, reading: Reading) -> list[str]:
+    tail = suffix(experiment, reading)
+    out = [f"## Figures: {reading.title}", ""]
     for comparison in experiment.comparisons:
         out.append(f"### {comparison.title or comparison.name}")
         out.append("")
         for arena in experiment.sweep.arenas:
-            name = f"{experiment.name}_{comparison.name}_{arena}.png"
+            name = f"{experiment.name}_{comparison.name}_{arena}{tail}.png"
             out.append(f"![{comparison.name} {arena}]({figures}/{name})")
         out.append("")
     return out
@@ -224,12 +274,18 @@ def render_report(
     report_path: Path,
     command: str,
     probes: Sequence[tuple[Experiment, dict]] = (),
+    readings: Sequence[str] | None = None,
 ) -> str:
     """The report's markdown; figure links are relative to `report_path`'s directory.
 
     `probes` are other experiments (with their rows) whose learning curves are
     shown too, e.g. the longer learning phases that chose this one's.
+    `readings` (default: all) are the readings reported; the first is shown in
+    full, the others by the matrix, their claims and their key tables.
     """
+    chosen = [experiment.reading(n) for n in readings] if readings else experiment.readings
+    chosen = list(chosen)
+    results = claims_by_reading(experiment, rows, chosen)
     figures = os.path.relpath(figures_dir, report_path.parent)
     parts = [
         "# Reproduction of the paper's claims",
@@ -239,11 +295,19 @@ def render_report(
         "",
     ]
     parts += _what_was_run(experiment, rows, command)
-    parts += _claims(experiment, rows)
-    parts += _sigma(experiment, rows)
-    parts += _curves(experiment, rows, figures, "## Learning curves")
-    for probe, probe_rows in probes:
-        parts += _curves(probe, probe_rows, figures, f"## Learning-curve probe `{probe.name}`")
-    parts += _memory(experiment, rows, figures)
-    parts += _figures(experiment, figures)
+    parts += matrix_section(chosen, results)
+    for index, reading in enumerate(chosen):
+        full = index == 0
+        parts += _claims(reading, results[reading.name], full)
+        parts += fresh_section(experiment, rows, reading, figures, suffix(experiment, reading))
+        parts += stages_section(experiment, rows, reading) if full else []
+        if full:
+            parts += _sigma(experiment, rows)
+            parts += _curves(experiment, rows, figures, "## Learning curves")
+            for probe, rows_of in probes:
+                parts += _curves(
+                    probe, rows_of, figures, f"## Learning-curve probe `{probe.name}`"
+                )
+            parts += _memory(experiment, rows, figures)
+        parts += _figures(experiment, figures, reading)
     return "\n".join(parts).rstrip() + "\n"

@@ -16,7 +16,7 @@ from __future__ import annotations
 import hashlib
 import json
 from collections.abc import Iterable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 from swarm_rl.experiments.schema import LEARNING_METHODS, Comparison, Experiment, Reading
 
@@ -62,6 +62,14 @@ class RunSpec:
         del identity["reading"]
         text = json.dumps(identity, sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @property
+    def legacy_id(self) -> str | None:
+        """The id this run had before non-learners warmed up (their learning_hours was
+        0), so that stores of that protocol stay readable; None for learning methods."""
+        if self.learns or self.learning_hours == 0.0:
+            return None
+        return replace(self, learning_hours=0.0).run_id
 
     @property
     def batch_key(self) -> tuple:
