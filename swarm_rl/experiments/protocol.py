@@ -251,8 +251,18 @@ def run_task(
     evaluation = _evaluate(world.clone(), robots, ticks, progress)
     fresh = _evaluate(fresh_world, control, ticks, progress) if learners else []
     fresh_of = dict(zip(learners, fresh, strict=True))
+    learning = {
+        "pucks_learning": learned,
+        "learning_stages": learning_stages,
+        "curve": curve,
+        "wall": (time.perf_counter() - started) / w,
+    }
+    return _rows(runs, wcfg, robots, evaluation, fresh_of, learning)
+
+
+def _rows(runs, wcfg, robots: Swarms, evaluation, fresh_of: dict, learning: dict) -> list[dict]:
+    """The task's result rows: settings, both arms, the learning phase, provenance."""
     memory = robots.memory()
-    wall = (time.perf_counter() - started) / w
     configs = {run.robot_key: robot_config(run) for run in runs}
     rows = []
     for k, run in enumerate(runs):
@@ -262,12 +272,12 @@ def run_task(
         arm = fresh_of.get(k, {})
         row.update({f"fresh_{name}": arm.get(name) for name in (*FRESH_FIELDS, "mean_reward")})
         row.update(
-            pucks_learning=int(learned[k]),
-            learning_stages=int(learning_stages[k]),
+            pucks_learning=int(learning["pucks_learning"][k]),
+            learning_stages=int(learning["learning_stages"][k]),
             learner_states=memory[k][0],
             learner_bytes=memory[k][1],
-            curve=[int(v) for v in curve[k]],
-            wall_seconds=wall,
+            curve=[int(v) for v in learning["curve"][k]],
+            wall_seconds=learning["wall"],
         )
         rows.append(row)
     return rows

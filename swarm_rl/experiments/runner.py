@@ -68,8 +68,6 @@ def run_sweep(
     at the end the store is compacted. A store with
     rows of another code version is refused unless `allow_mixed_versions`.
     """
-    from swarm_rl.experiments.protocol import run_task  # needs the cores
-
     store = ResultStore(out)
     runs = expand(experiment, readings)
     check_configs(runs)
@@ -92,15 +90,7 @@ def run_sweep(
         smoothing=0.05,
     )
     with bar:
-        if scheduler:
-            finished = run_dask(run_task, tasks, scheduler, bar.update)
-        else:
-            count = workers if workers is not None else (os.cpu_count() or 1)
-            finished = run_local(run_task, tasks, count, bar.update)
-        for task, rows in finished:
-            for row in rows:
-                row["code_version"] = version
-            store.append(rows, task.task_id)
+        _execute(tasks, store, version, bar.update, workers, scheduler)
     store.compact()
     return SweepSummary(
         runs=len(runs),
@@ -109,6 +99,21 @@ def run_sweep(
         robot_steps=total,
         wall_seconds=time.perf_counter() - started,
     )
+
+
+def _execute(tasks, store: ResultStore, version: str, progress, workers, scheduler) -> None:
+    """Run `tasks` locally or on Dask; append each task's rows, stamped, as it finishes."""
+    from swarm_rl.experiments.protocol import run_task  # needs the cores
+
+    if scheduler:
+        finished = run_dask(run_task, tasks, scheduler, progress)
+    else:
+        count = workers if workers is not None else (os.cpu_count() or 1)
+        finished = run_local(run_task, tasks, count, progress)
+    for task, rows in finished:
+        for row in rows:
+            row["code_version"] = version
+        store.append(rows, task.task_id)
 
 
 def _write_experiment(experiment: Experiment, root: Path) -> None:
