@@ -10,6 +10,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from sim_world.configio import ConfigError
 from swarm_rl.experiments.execute import run_dask, run_local
 from swarm_rl.experiments.provenance import check_versions, code_version
 from swarm_rl.experiments.schema import Experiment
@@ -43,10 +44,12 @@ def check_configs(runs: list[RunSpec]) -> int:
 
     worlds = {(run.arena, run.world): run for run in runs}
     robots = {run.robot_key: run for run in runs}
-    for run in worlds.values():
-        world_config(run)
-    for run in robots.values():
-        robot_config(run)
+    for build, chosen in ((world_config, worlds), (robot_config, robots)):
+        for run in chosen.values():
+            try:
+                build(run)
+            except ConfigError as error:
+                raise ConfigError(f"reading {run.reading!r} ({run.method}): {error}") from None
     return len(worlds) * len(robots)
 
 
