@@ -24,6 +24,13 @@ Per run:
    with fresh (untrained) tables and the same foraging, stage and random
    state: the *fresh* control, which shows what learning adds. The two
    arms differ only by their tables.
+
+Both arms run from copies, never from the original world: two copies of one
+snapshot are bit-identical, but a copy and the original are not (the copy's
+contact tree is rebuilt, so Chipmunk solves contacts in another order).
+Measured here, copying 10 worlds of 36 robots takes about 70 ms, some 55
+ticks of that batch; the fresh arm adds one evaluation phase per learning
+run (+40 % with 0.5 h of learning, +3 % with the paper's 12 h).
 """
 
 from __future__ import annotations
