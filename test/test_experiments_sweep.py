@@ -100,6 +100,12 @@ def test_end_to_end_results_figures_report(
     # Claims needing arenas or methods this sweep did not run say so.
     assert "**not run**" in text
     assert "## The claims by the readings" in text and "### Learned minus fresh" in text
+    fresh = text[text.index("### Learned minus fresh") : text.index("### Collision stages")]
+    assert "| Modular (Δ reward, vectorial actions) | arena1 | " in fresh
+    assert "Random" not in fresh  # no fresh arm for the fixed methods
+    # Per reading: a reading the experiment does not have is a one-line error.
+    assert main(["plots", str(reference), "--figures", str(figures), "--reading", "nope"]) == 2
+    assert main(args + ["--reading", "default"]) == 0
     stored = ResultStore(reference).rows()
     assert {row["code_version"] for row in stored} == {code_version()}
     assert all(len(row["config_hash"]) == 16 for row in stored)
