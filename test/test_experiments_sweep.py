@@ -105,7 +105,7 @@ def test_end_to_end_results_figures_report(
     assert "Random" not in fresh  # no fresh arm for the fixed methods
     # Per reading: a reading the experiment does not have is a one-line error.
     assert main(["plots", str(reference), "--figures", str(figures), "--reading", "nope"]) == 2
-    assert main(args + ["--reading", "default"]) == 0
+    assert main([*args, "--reading", "default"]) == 0
     stored = ResultStore(reference).rows()
     assert {row["code_version"] for row in stored} == {code_version()}
     assert all(len(row["config_hash"]) == 16 for row in stored)
