@@ -189,3 +189,17 @@ def test_a_bad_override_key_fails_before_anything_runs(tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match=r"council\.sigmaa"):
         run_sweep(experiment, out, workers=1, show_progress=False)
     assert not out.exists()
+
+
+def test_methods_a_reading_skips_run_the_reference_readings_runs(tmp_path: Path) -> None:
+    text = GOOD + (
+        "readings:\n  - {name: base, world: {pucks.count: 30}}\n"
+        "  - {name: only_modular, robot: {council.sigma: 3.0}, applies_to: [modular]}\n"
+    )
+    runs = expand(load_experiment(write(tmp_path, text)))
+    assert len(runs) == 4 + 2  # random under only_modular is base's run
+    randoms = [r for r in runs if r.method == "random"]
+    assert {r.reading for r in randoms} == {"base"}
+    assert all(dict(r.world) == {"pucks.count": 30} for r in randoms)
+    modular = [r for r in runs if r.reading == "only_modular"]
+    assert all(r.world == () and dict(r.robot) == {"council.sigma": 3.0} for r in modular)

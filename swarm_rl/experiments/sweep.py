@@ -199,10 +199,12 @@ def runs_of_line(
 
     `reading` None is the experiment's first (reference) reading. Its world
     and robot overrides apply only to the methods in its `applies_to`; the
-    other methods' runs are those of no reading at all.
+    other methods' runs are the reference reading's (same ids, run once).
     """
     protocol = experiment.protocol
     reading = reading or experiment.reading()
+    if not reading.applies(line.method):
+        reading = experiment.reading()
     applies = reading.applies(line.method)
     world = _pairs(experiment.world, reading.world if applies else {})
     robot = _pairs(dict(line.robot), reading.robot if applies else {})
