@@ -22,10 +22,12 @@ from swarm_rl.experiments.analysis import (
     all_lines,
     label_of,
     line_points,
+    line_rows,
     mean_curve,
 )
 from swarm_rl.experiments.memory import memory_rows
 from swarm_rl.experiments.schema import Comparison, Experiment, Reading
+from swarm_rl.experiments.stats import paired_interval
 from swarm_rl.experiments.sweep import lines_of
 
 __all__ = [
@@ -157,41 +159,60 @@ def curves_figure(
     return drawn
 
 
+def _differences(experiment, line, arena, rows, reading) -> list[tuple[int, float, float]]:
+    """(robots, mean, 95 % CI half-width) of learned - fresh, paired by seed."""
+    out = []
+    for robots in experiment.sweep.robots:
+        found = line_rows(experiment, line, arena, robots, rows, reading)
+        d = [r["pucks"] - r["fresh_pucks"] for r in found if r.get("fresh_pucks") is not None]
+        if d:
+            mean, low, high = paired_interval(d)
+            out.append((robots, mean, 0.0 if math.isnan(low) else high - mean))
+    return out
+
+
 def fresh_figure(
     experiment: Experiment, arena: str, rows: dict, path: Path, reading: Reading | None = None
 ) -> bool:
-    """Evaluation pucks with learned (solid) and fresh (dashed) tables vs robots, per
-    learning line; False if there was no fresh arm."""
-    figure, axes = plt.subplots(figsize=(6.4, 4.4))
+    """Per learning line: evaluation pucks with learned (solid) and fresh (dashed) tables
+    vs robots (left), and learned - fresh with its paired 95 % CI (right); False if
+    there was no fresh arm."""
+    figure, (left, right) = plt.subplots(1, 2, figsize=(11.0, 5.2))
     drawn = False
-    lines = [line for line in all_lines(experiment) if line.learns]
-    for index, line in enumerate(lines):
+    for index, line in enumerate(line for line in all_lines(experiment) if line.learns):
         fresh = line_points(experiment, line, arena, rows, "fresh_pucks", reading)
         if not fresh:
             continue
         drawn = True
         learned = line_points(experiment, line, arena, rows, "pucks", reading)
         colour, label = f"C{index % 10}", label_of(line, True, True)
-        for points, style, name in ((learned, "-", "learned"), (fresh, "--", "fresh")):
-            axes.errorbar(
-                [p.robots for p in points],
-                [p.mean for p in points],
+        for points, style in ((learned, "-"), (fresh, "--")):
+            left.errorbar(
+                [p.robots for p in points], [p.mean for p in points],
                 yerr=[0.0 if math.isnan(p.se) else p.se for p in points],
-                color=colour, linestyle=style, marker="o" if style == "-" else "x",
-                capsize=2, label=f"{label}, {name}",
+                color=colour, linestyle=style, marker="o" if style == "-" else "x", capsize=2,
             )  # fmt: skip
+        diff = _differences(experiment, line, arena, rows, reading)
+        right.errorbar(
+            [d[0] for d in diff], [d[1] for d in diff], yerr=[d[2] for d in diff],
+            color=colour, marker="o", capsize=3, label=label,
+        )  # fmt: skip
     if drawn:
-        axes.set_xlabel("Number of robots")
-        axes.set_ylabel(f"Pucks delivered in {experiment.protocol.evaluation_minutes:g} min")
-        axes.set_xticks(list(experiment.sweep.robots))
-        axes.grid(alpha=0.3)
-        axes.legend(fontsize=6, ncol=2)
-        axes.set_title(
-            f"Learned vs fresh tables, {ARENA_NAMES.get(arena, arena)} (mean ± SE; learning "
-            f"{experiment.protocol.learning_hours:g} h){_subtitle(reading)}",
-            fontsize=9,
+        minutes = experiment.protocol.evaluation_minutes
+        left.set_ylabel(f"Pucks in {minutes:g} min (solid: learned, dashed: fresh; ± SE)")
+        right.set_ylabel("Learned - fresh pucks (paired by seed, 95 % t CI)")
+        right.axhline(0.0, color="black", linewidth=0.8)
+        for axes in (left, right):
+            axes.set_xlabel("Number of robots")
+            axes.set_xticks(list(experiment.sweep.robots))
+            axes.grid(alpha=0.3)
+        figure.legend(loc="lower center", ncol=3, fontsize=7)
+        figure.suptitle(
+            f"Learned vs fresh tables, {ARENA_NAMES.get(arena, arena)}; learning "
+            f"{experiment.protocol.learning_hours:g} h{_subtitle(reading)}",
+            fontsize=10,
         )
-        figure.tight_layout()
+        figure.tight_layout(rect=(0, 0.12, 1, 1))
         path.parent.mkdir(parents=True, exist_ok=True)
         figure.savefig(path, dpi=DPI)
     plt.close(figure)
