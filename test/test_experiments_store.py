@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import pyarrow.parquet as pq
+import pytest
 
 from swarm_rl.experiments.analysis import convergence_hours, point
 from swarm_rl.experiments.store import SCHEMA, ResultStore
@@ -117,3 +118,20 @@ def test_resuming_onto_another_code_version_is_refused(tmp_path: Path) -> None:
     # The command line: one line on stderr, exit status 2.
     (tmp_path / "one.json").write_text((out / "experiment.json").read_text())
     assert main(["run", str(tmp_path / "one.json"), "--out", str(out), "--no-progress"]) == 2
+
+
+def test_commits_with_the_same_sources_are_one_version() -> None:
+    from swarm_rl.experiments.provenance import SOURCES, _git, same_sources
+
+    head = _git("rev-parse", "HEAD")
+    if head is None:
+        pytest.skip("not a git checkout")
+    # A commit that touched only docs or results has its parent's sources.
+    for commit in (_git("log", "--format=%H", "-n", "50", "--", "docs") or "").split():
+        touched = (_git("show", "--name-only", "--format=", commit) or "").split()
+        if touched and not any(path.startswith(SOURCES) for path in touched):
+            parent = _git("rev-parse", f"{commit}~1").strip()
+            assert same_sources(commit[:12], parent[:12])
+            break
+    assert not same_sources("0123456789ab+dirty.abc", head.strip()[:12])
+    assert not same_sources("swarm_rl 0.1.0", head.strip()[:12])

@@ -9,7 +9,8 @@ which model made it even after a default changed.
 
 A sweep resumed into a store whose rows carry another code version (or none:
 stores written before this column) would mix two versions of the model; it
-is refused unless asked for (`--allow-mixed-versions`).
+is refused unless asked for (`--allow-mixed-versions`). Two commits whose
+sources are the same (one only added results or docs) are one version.
 """
 
 from __future__ import annotations
@@ -24,7 +25,13 @@ from pathlib import Path
 
 from sim_world.configio import ConfigError
 
-__all__ = ["MixedVersionsError", "check_versions", "code_version", "settings_hash"]
+__all__ = [
+    "MixedVersionsError",
+    "check_versions",
+    "code_version",
+    "same_sources",
+    "settings_hash",
+]
 
 SOURCES = ("sim_world", "swarm_rl", "config", "setup.py")
 """The paths whose uncommitted changes make a checkout dirty (not results, not docs)."""
@@ -72,9 +79,27 @@ def settings_hash(world: object, robot: object) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def _sources(version: str) -> str | None:
+    """The source trees (`SOURCES`) of a clean commit version, or None if unknown."""
+    if "+" in version or " " in version:
+        return None
+    return _git("ls-tree", version, "--", *SOURCES) or None
+
+
+def same_sources(a: str, b: str) -> bool:
+    """Whether two code versions have the same sources: equal, or two commits whose
+    `SOURCES` trees are equal (a commit of results or docs changes no model)."""
+    if a == b:
+        return True
+    trees = _sources(a), _sources(b)
+    return trees[0] is not None and trees[0] == trees[1]
+
+
 def check_versions(stored: Iterable[str | None], current: str, where: str) -> None:
-    """Refuse (`MixedVersionsError`) when `stored` versions include one other than `current`."""
-    others = sorted({v or "unrecorded" for v in stored if v != current})
+    """Refuse (`MixedVersionsError`) when `stored` versions include one whose sources
+    differ from `current`'s (rows without a version count as different)."""
+    distinct = set(stored)
+    others = sorted(v or "unrecorded" for v in distinct if not v or not same_sources(v, current))
     if others:
         raise MixedVersionsError(
             f"{where}: holds rows of code version {', '.join(others)}, this code is {current}; "
