@@ -88,13 +88,15 @@ def test_run_ids_are_stable_and_independent_of_order(tmp_path: Path) -> None:
     # A known id pins the hash against accidental changes (which would make every
     # committed result look unfinished).
     random_seed0 = next(r for r in expand(one) if r.method == "random" and r.seed == 0)
-    assert random_seed0.learning_hours == 0.0 and random_seed0.reward == "none"
-    assert random_seed0.run_id == "5b60fd4cd93cf2e7"
+    assert random_seed0.learning_hours == 0.01 and random_seed0.reward == "none"
+    modular_seed0 = next(r for r in expand(one) if r.method == "modular" and r.seed == 0)
+    assert random_seed0.run_id == "6f2750e3dea37d5d"  # changed with the warm-up
+    assert modular_seed0.run_id == "9733cef951ad5ede"  # unchanged since the first sweeps
     more = with_overrides(one, {"sweep.seeds.count": 3})
     assert set(ids) < {run.run_id for run in expand(more)}
     longer = with_overrides(one, {"protocol.learning_hours": 0.02})
     changed = {run.run_id for run in expand(longer)} - set(ids)
-    assert len(changed) == 2  # the modular runs; random has no learning phase
+    assert len(changed) == 4  # random warms up as long as modular learns
 
 
 def test_shared_runs_are_run_once_and_tasks_batch_seeds() -> None:
@@ -128,3 +130,76 @@ def test_every_shipped_experiment_file_loads(path: Path) -> None:
     experiment = load_experiment(path)
     assert experiment.name == path.stem
     assert expand(experiment)
+
+
+READINGS = (
+    GOOD
+    + """
+readings:
+  - {name: default}
+  - name: heading
+    label: clear learners vote the heading
+    robot: {council.sigma: 3.0}
+    applies_to: [modular]
+  - name: bigger
+    world: {pucks.count: 25}
+"""
+)
+
+
+def test_default_reading_is_one_named_default(tmp_path: Path) -> None:
+    experiment = load_experiment(write(tmp_path, GOOD))
+    assert [r.name for r in experiment.readings] == ["default"]
+    assert experiment.reading().world == {} and experiment.reading().applies("random")
+    assert {run.reading for run in expand(experiment)} == {"default"}
+
+
+def test_readings_apply_only_to_their_methods_and_share_runs(tmp_path: Path) -> None:
+    experiment = load_experiment(write(tmp_path, READINGS))
+    runs = expand(experiment)
+    # default: 2 methods x 2 seeds; heading: modular only (random shares the
+    # default's runs); bigger: both methods again.
+    assert len(runs) == 4 + 2 + 4
+    by_reading = {name: [r for r in runs if r.reading == name] for name in ("default", "heading")}
+    assert {r.method for r in by_reading["heading"]} == {"modular"}
+    assert all(dict(r.robot) == {"council.sigma": 3.0} for r in by_reading["heading"])
+    assert all(r.robot == () for r in by_reading["default"])
+    only = expand(experiment, ["heading"])
+    assert {r.method for r in only} == {"modular", "random"}
+    random_runs = {r.run_id for r in only if r.method == "random"}
+    assert random_runs == {r.run_id for r in by_reading["default"] if r.method == "random"}
+    bigger = [r for r in runs if r.reading == "bigger"]
+    assert all(dict(r.world) == {"pucks.count": 25} for r in bigger)
+    with pytest.raises(ConfigError, match="no reading 'nope'"):
+        expand(experiment, ["nope"])
+
+
+def test_repeated_reading_names_are_an_error(tmp_path: Path) -> None:
+    text = GOOD + "readings: [{name: a}, {name: a}]\n"
+    with pytest.raises(ConfigError, match="readings: repeated names"):
+        load_experiment(write(tmp_path, text))
+
+
+def test_a_bad_override_key_fails_before_anything_runs(tmp_path: Path) -> None:
+    from swarm_rl.experiments.runner import run_sweep
+
+    text = GOOD + "readings: [{name: default}, {name: typo, robot: {council.sigmaa: 1}}]\n"
+    experiment = load_experiment(write(tmp_path, text))  # the schema does not check keys
+    out = tmp_path / "out"
+    with pytest.raises(ConfigError, match=r"council\.sigmaa"):
+        run_sweep(experiment, out, workers=1, show_progress=False)
+    assert not out.exists()
+
+
+def test_methods_a_reading_skips_run_the_reference_readings_runs(tmp_path: Path) -> None:
+    text = GOOD + (
+        "readings:\n  - {name: base, world: {pucks.count: 30}}\n"
+        "  - {name: only_modular, robot: {council.sigma: 3.0}, applies_to: [modular]}\n"
+    )
+    runs = expand(load_experiment(write(tmp_path, text)))
+    assert len(runs) == 4 + 2  # random under only_modular is base's run
+    randoms = [r for r in runs if r.method == "random"]
+    assert {r.reading for r in randoms} == {"base"}
+    assert all(dict(r.world) == {"pucks.count": 30} for r in randoms)
+    modular = [r for r in runs if r.reading == "only_modular"]
+    assert all(r.world == () and dict(r.robot) == {"council.sigma": 3.0} for r in modular)

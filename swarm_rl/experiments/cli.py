@@ -1,14 +1,18 @@
 """Command line: ``python -m swarm_rl.experiments {run,plots,report,estimate} ...``.
 
     run EXPERIMENT.yaml --out DIR [--workers N | --scheduler tcp://HOST:8786]
+        [--reading NAME ...] [--allow-mixed-versions]
         [--sweep.seeds.count 3 --protocol.learning_hours 2 ...]
-    plots DIR [--figures DIR]
-    report DIR [--figures DIR] [--output docs/reproduction.md]
+    plots DIR [--figures DIR] [--reading NAME ...]
+    report DIR [--figures DIR] [--output docs/reproduction.md] [--reading NAME ...]
     estimate EXPERIMENT.yaml --rate ROBOT_STEPS_PER_S_PER_CORE [--cores N]
 
 Every setting of the experiment's `sweep`, `protocol` and `execution`
 sections can be overridden with a flag of its dotted name (generated from
-the schema). `run` resumes: the runs already in DIR are skipped.
+the schema). `run` resumes: the runs already in DIR are skipped; it refuses
+a DIR whose rows were made by another code version unless
+--allow-mixed-versions. Every command works per reading (`--reading`,
+default all the experiment's readings).
 """
 
 from __future__ import annotations
@@ -63,6 +67,14 @@ def _run_parser(add_help: bool) -> argparse.ArgumentParser:
     parser.add_argument("--workers", type=int, default=None, help="processes (default: cores)")
     parser.add_argument("--scheduler", default=None, help="Dask scheduler address")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--reading", action="append", default=None, metavar="NAME",
+        help="run only this reading's runs (repeatable; default: every reading)",
+    )  # fmt: skip
+    parser.add_argument(
+        "--allow-mixed-versions", action="store_true",
+        help="add to a store whose rows were made by another code version",
+    )  # fmt: skip
     return parser
 
 
@@ -76,6 +88,8 @@ def _run(argv: list[str]) -> int:
         workers=args.workers,
         scheduler=args.scheduler,
         show_progress=not args.no_progress,
+        readings=args.reading,
+        allow_mixed_versions=args.allow_mixed_versions,
     )
     rate = summary.robot_steps / summary.wall_seconds if summary.wall_seconds > 0 else 0.0
     print(
@@ -98,6 +112,10 @@ def _plots(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="swarm_rl.experiments plots", description="Figures.")
     parser.add_argument("results", help="results directory")
     parser.add_argument("--figures", default=None, help="output directory (default: DIR/figures)")
+    parser.add_argument(
+        "--reading", action="append", default=None, metavar="NAME",
+        help="only this reading's figures (repeatable; default: every reading)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     from swarm_rl.experiments.analysis import index_rows
     from swarm_rl.experiments.plots import plot_all
@@ -105,7 +123,7 @@ def _plots(argv: list[str]) -> int:
     experiment = _stored(args.results)
     rows = index_rows(ResultStore(args.results).rows())
     out = Path(args.figures or Path(args.results) / "figures")
-    written = plot_all(experiment, rows, out)
+    written = plot_all(experiment, rows, out, args.reading)
     print(f"{len(written)} figures in {out}")
     return 0
 
@@ -120,6 +138,10 @@ def _report(argv: list[str]) -> int:
         "--probe", action="append", default=[], help="results directory of a learning-curve "
         "probe whose curves the report shows too (repeatable)",
     )  # fmt: skip
+    parser.add_argument(
+        "--reading", action="append", default=None, metavar="NAME",
+        help="report only this reading (repeatable; default: every reading, the first in full)",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     from swarm_rl.experiments.analysis import index_rows
     from swarm_rl.experiments.report import render_report
@@ -132,7 +154,7 @@ def _report(argv: list[str]) -> int:
         f"python -m swarm_rl.experiments run {shlex.quote(args.results)}/experiment.json"
     )
     probes = [(_stored(d), index_rows(ResultStore(d).rows())) for d in args.probe]
-    text = render_report(experiment, rows, figures, output, command, probes)
+    text = render_report(experiment, rows, figures, output, command, probes, args.reading)
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(text)
     print(f"report: {output} ({len(rows)} runs)")
