@@ -4,17 +4,20 @@
 world:
   dt: 0.1                   # control period, s (10 Hz)
   start_clearance: 0.005    # min gap between robots (and to walls) at the start, m
+  body_scale: 1.0           # body and sensor reach x this, readings / this; 2.6165 = ARGoS foot-bot
   physics:
     substeps: 3             # Chipmunk steps per tick; overlap tolerance depends on it
     collision_slop: 0.0005  # m; pymunk's default 0.1 would be 10 cm
     collision_bias: 1.0e-7  # fraction of an overlap left after 1 s
     iterations: 10
+    push: false             # true: robots push each other (ARGoS dynamics2d); walls always hold back
   robot:                    # Krembot
     radius: 0.0325
     mass: 0.3
     max_linear: 0.25        # top speed, m/s
     max_turn_rate_deg: 180.0
   sensor:
+    model: sector           # sector: exact wedges; argos: one ray per sensor + camera LED blobs
     range_min: 0.07         # nominal near limit, from the body surface
     range_max: 0.255        # from the body surface
     half_width_deg: 22.5    # each of the 8 sectors covers +-22.5 deg

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import Field
@@ -81,6 +81,10 @@ class PhysicsConfig(Config):
     threads: Annotated[int, Field(ge=1, le=64)] = 1
     """Threads stepping a batch's worlds (each world's space in one thread, so
     runs stay deterministic); 1 when processes already fill the cores."""
+    push: bool = False
+    """Robots push one another (true, as ARGoS's dynamics2d lets them) or a
+    commanded velocity loses its part into the robots it touches (false).
+    Walls hold a robot back in both modes (docs/model.md, "World readings")."""
 
 
 class RobotConfig(Config):
@@ -102,7 +106,13 @@ class RobotConfig(Config):
 
 
 class SensorConfig(Config):
-    """The 8 sector range sensors."""
+    """The 8 range sensors."""
+
+    model: Literal["sector", "argos"] = "sector"
+    """``sector``: each sensor reads the nearest robot or wall in its +-half_width
+    wedge, exactly. ``argos``: the ARGoS3 Krembot plugin's model, range from one
+    ray along the sensor's axis, robots seen by the colour camera's LED blobs
+    in the wedge (sim_world/argos_sensing.py)."""
 
     range_min: NonNegative = 0.07
     """The Krembot's nominal near limit, m from the body surface (see clamp_below_min)."""
@@ -132,11 +142,18 @@ class PucksConfig(Config):
     """Random draws tried for a free spot before placing a puck fails with an error."""
 
 
+BodyScale = Annotated[float, Field(ge=0.25, le=4.0)]
+
+
 class WorldSettings(Config):
     """Settings shared by every arena (the ``world`` section of the file)."""
 
     dt: Annotated[float, Field(gt=0, le=10)] = 0.1
     """Control period, s (10 Hz)."""
+    body_scale: BodyScale = 1.0
+    """Scales the robot's body (radius robot.radius * body_scale) and its sensors'
+    physical reach together; readings are reported divided by it, so they read
+    like a Krembot's. 2.6165 is the ARGoS Krembot plugin's foot-bot body."""
     start_clearance: NonNegative = 0.005
     """Minimum gap between robots' bodies, and to walls, at the start, m."""
     physics: PhysicsConfig = PhysicsConfig()
@@ -160,12 +177,21 @@ class WorldConfig(Config):
     arena: ArenaConfig
     dt: Annotated[float, Field(gt=0, le=10)] = 0.1
     """Control period, s."""
+    body_scale: BodyScale = 1.0
+    """Scales the robot's body (radius robot.radius * body_scale) and its sensors'
+    physical reach together; readings are reported divided by it, so they read
+    like a Krembot's. 2.6165 is the ARGoS Krembot plugin's foot-bot body."""
     start_clearance: NonNegative = 0.005
     """Minimum gap between robots' bodies, and to walls, at the start, m."""
     physics: PhysicsConfig = PhysicsConfig()
     robot: RobotConfig = RobotConfig()
     sensor: SensorConfig = SensorConfig()
     pucks: PucksConfig = PucksConfig()
+
+    @property
+    def body_radius(self) -> float:
+        """The robot body's physical radius, robot.radius * body_scale, m."""
+        return self.robot.radius * self.body_scale
 
 
 def default_config_path() -> Path:
@@ -181,7 +207,7 @@ def _check_geometry(config: WorldConfig, source: str) -> None:
         x, y = base.centre
         if not (0 <= x <= side and 0 <= y <= side):
             raise ConfigError(f"{where}.bases.{i}.centre: {base.centre} is outside the arena")
-    if 2 * config.robot.radius >= side:
+    if 2 * config.body_radius >= side:
         raise ConfigError(f"{source}: world.robot.radius: robot does not fit the arena")
     if 2 * config.pucks.radius >= side:
         raise ConfigError(f"{source}: world.pucks.radius: puck does not fit the arena")

@@ -70,7 +70,7 @@ class Arena:
         space.collision_bias = physics.collision_bias
         space.iterations = physics.iterations
         self._add_walls(space, config.arena.side)
-        radius, mass = config.robot.radius, config.robot.mass
+        radius, mass = config.body_radius, config.robot.mass
         moment = pymunk.moment_for_circle(mass, 0.0, radius)
         bodies = []
         for x, y, theta in poses:

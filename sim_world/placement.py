@@ -15,7 +15,15 @@ import numpy as np
 from sim_world.config import WorldConfig
 from sim_world.kernels import first_free
 
-__all__ = ["PlacementError", "check_fits", "free_puck_spot", "free_spot_among", "start_poses"]
+__all__ = [
+    "PlacementError",
+    "check_fits",
+    "free_puck_spot",
+    "free_spot_among",
+    "lattice_positions",
+    "lattice_sites",
+    "start_poses",
+]
 
 _CHUNK = 64  # candidates drawn at a time
 _HEX_DENSITY = math.pi / (2.0 * math.sqrt(3.0))  # densest packing of equal discs
@@ -33,7 +41,7 @@ def check_fits(config: WorldConfig, robots: int) -> None:
     """
     if robots < 1:
         raise PlacementError(f"robots must be at least 1 (got {robots})")
-    side, radius, gap = config.arena.side, config.robot.radius, config.start_clearance
+    side, radius, gap = config.arena.side, config.body_radius, config.start_clearance
     spacing = 2.0 * radius + gap
     bound = int(_HEX_DENSITY * (side - gap) ** 2 / (math.pi * (spacing / 2.0) ** 2))
     if robots > bound:
@@ -47,23 +55,21 @@ def start_poses(config: WorldConfig, robots: int, rng: np.random.Generator) -> n
     """(robots, 3) start poses x, y (m), theta (rad): uniform, not overlapping.
 
     Bodies keep ``start_clearance`` from each other and from the walls.
-    Raises `PlacementError` when the robots cannot fit (a packing bound) or
-    when random placement fails within ``pucks.spawn_attempts`` draws per robot.
+    Random placement gives up on a robot after ``pucks.spawn_attempts`` draws
+    (a crowd denser than random sequential placement can reach, e.g. a
+    scaled-up body); the robots then start on random sites of a jittered
+    hexagonal lattice instead (`lattice_positions`). Raises `PlacementError`
+    when the robots cannot fit (a packing bound, or the lattice is too small).
     """
     check_fits(config, robots)
-    side, radius, gap = config.arena.side, config.robot.radius, config.start_clearance
+    side, radius, gap = config.arena.side, config.body_radius, config.start_clearance
     low, high = radius + gap, side - radius - gap
     spacing = 2.0 * radius + gap
     placed = np.empty((robots, 2))
     attempts = config.pucks.spawn_attempts
     for i in range(robots):
         tried = 0
-        while True:
-            if tried >= attempts:
-                raise PlacementError(
-                    f"placed only {i} of {robots} robots in arena {config.name} after "
-                    f"{attempts} random draws for robot {i}; ask for fewer robots"
-                )
+        while tried < attempts:
             cand = rng.uniform(low, high, size=(_CHUNK, 2))
             tried += _CHUNK
             d2 = ((cand[:, None, :] - placed[None, :i, :]) ** 2).sum(axis=2)
@@ -71,8 +77,44 @@ def start_poses(config: WorldConfig, robots: int, rng: np.random.Generator) -> n
             if ok.size:
                 placed[i] = cand[ok[0]]
                 break
+        else:
+            placed = lattice_positions(config, robots, rng)
+            break
     theta = rng.uniform(-math.pi, math.pi, size=robots)
     return np.column_stack((placed, theta))
+
+
+def lattice_sites(config: WorldConfig) -> np.ndarray:
+    """(S, 2) centres of the hexagonal lattice of spacing 2 r + clearance that fits
+    the arena with the clearance to the walls (the rows of the longer fit)."""
+    side, radius, gap = config.arena.side, config.body_radius, config.start_clearance
+    low, high = radius + gap, side - radius - gap
+    spacing = 2.0 * radius + gap
+    if high < low:
+        return np.empty((0, 2))
+    rows = int((high - low) / (spacing * math.sqrt(3.0) / 2.0) + 1e-9) + 1
+    sites = []
+    for r in range(rows):
+        y = low + r * spacing * math.sqrt(3.0) / 2.0
+        x0 = low + (spacing / 2.0 if r % 2 else 0.0)
+        count = int((high - x0) / spacing + 1e-9) + 1
+        sites.extend((x0 + c * spacing, y) for c in range(count))
+    return np.array(sites, dtype=float).reshape(-1, 2)
+
+
+def lattice_positions(config: WorldConfig, robots: int, rng: np.random.Generator) -> np.ndarray:
+    """(robots, 2) centres: `robots` random sites of `lattice_sites`, the whole
+    lattice shifted by a random offset within its slack to the walls."""
+    sites = lattice_sites(config)
+    if robots > len(sites):
+        raise PlacementError(
+            f"{robots} robots do not fit arena {config.name} even on a hexagonal lattice "
+            f"(at most {len(sites)} with body radius {config.body_radius} m)"
+        )
+    side, radius, gap = config.arena.side, config.body_radius, config.start_clearance
+    slack = (side - radius - gap) - sites.max(axis=0)  # room to the upper walls
+    chosen = np.sort(rng.choice(len(sites), size=robots, replace=False))
+    return sites[chosen] + rng.uniform(0.0, 1.0, size=2) * np.maximum(slack, 0.0)
 
 
 def free_puck_spot(
@@ -112,7 +154,7 @@ def free_spot_among(
     bounds = np.empty(len(obstacles))
     bounds[: len(centres)] = (radii + rp) ** 2
     bounds[len(centres) : len(centres) + pucks] = (2.0 * rp) ** 2
-    bounds[len(centres) + pucks :] = (rp + config.robot.radius) ** 2
+    bounds[len(centres) + pucks :] = (rp + config.body_radius) ** 2
     ox, oy = obstacles[:, 0].copy(), obstacles[:, 1].copy()
     tried = 0
     while tried < config.pucks.spawn_attempts:

@@ -57,8 +57,8 @@ def draw(config: WorldConfig, observation: Observation, pucks: np.ndarray, out: 
     import matplotlib.pyplot as plt
     from matplotlib.patches import Circle, Rectangle, Wedge
 
-    side, radius = config.arena.side, config.robot.radius
-    reach, half = config.sensor.range_max, config.sensor.half_width_deg
+    side, radius, scale = config.arena.side, config.body_radius, config.body_scale
+    reach, half = config.sensor.range_max * scale, config.sensor.half_width_deg
     fig, ax = plt.subplots(figsize=(7, 7), dpi=120)
     ax.add_patch(Rectangle((0, 0), side, side, fill=False, linewidth=3, edgecolor="black"))
     for base in config.arena.bases:
@@ -72,7 +72,7 @@ def draw(config: WorldConfig, observation: Observation, pucks: np.ndarray, out: 
             span = (centre - half, centre + half)
             ax.add_patch(Wedge((x, y), radius + reach, *span, width=reach, fc="none",
                                ec="tab:blue", lw=0.3, alpha=0.4))  # fmt: skip
-            reading = observation.ranges[row, k]
+            reading = observation.ranges[row, k] * scale  # reported / body_scale
             if np.isfinite(reading) and reading > 0:
                 colour = _SECTOR_COLOURS.get(int(observation.kinds[row, k]), _WALL_COLOUR)
                 ax.add_patch(Wedge((x, y), radius + reading, *span, width=reading,

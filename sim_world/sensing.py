@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim_world.argos_sensing import sense_argos
 from sim_world.config import SECTORS
 from sim_world.kernels import sense_batch
 from sim_world.types import KIND_NONE, KIND_ROBOT, KIND_WALL
@@ -91,6 +92,9 @@ class SensorModel:
     the body surface), `half_width` (rad) and `clamp_below_min` are as in
     `sim_world.config.SensorConfig`. Bodies within `touch_margin` (m) of each
     other count as touching in `Sensed.contacts` and `Sensed.walls`.
+    `model` is ``"sector"`` or ``"argos"`` (`sim_world.argos_sensing`). All
+    lengths are physical; the ranges are reported divided by `report_scale`
+    (the world's ``body_scale``).
     """
 
     def __init__(
@@ -104,7 +108,12 @@ class SensorModel:
         range_min: float = 0.0,
         clamp_below_min: bool = False,
         touch_margin: float = 0.0005,
+        model: str = "sector",
+        report_scale: float = 1.0,
     ) -> None:
+        if model not in ("sector", "argos"):
+            raise ValueError(f"unknown sensor model {model!r} (known: sector, argos)")
+        self.model, self.report_scale = model, report_scale
         self.worlds, self.robots, self.side, self.radius = worlds, robots, side, radius
         self.range_max, self.half_width = range_max, half_width
         self.range_min, self.clamp_below_min = range_min, clamp_below_min
@@ -124,6 +133,19 @@ class SensorModel:
                 # observer (asin(R / D) <= 30 deg) may reach: centres 45 deg apart,
                 # the bearing at most 22.5 deg off its nearest sector's centre
                 math.floor((half_width + math.radians(52.5)) / (TWO_PI / SECTORS) + 1e-6),
+            ]
+        )
+        self._argos = np.array(
+            [
+                side,
+                radius,
+                range_max,
+                math.cos(half_width),
+                (2.0 * radius + touch_margin) ** 2,
+                (range_max + 1.5 * radius) ** 2,  # the plugin's camera range, from the centre
+                range_min if clamp_below_min else 0.0,
+                radius + touch_margin,
+                math.floor((half_width + math.radians(22.5)) / (TWO_PI / SECTORS) + 1e-9),
             ]
         )
         sector = _SECTOR_UNITS
@@ -150,17 +172,22 @@ class SensorModel:
                 f"sense: xy {xy.shape}, theta {theta.shape} and led {led.shape} must be "
                 f"({rows}, 2), ({rows},) and ({rows},)"
             )
-        unit = np.exp(-1j * theta)  # e^{-i theta}
         ranges = np.empty((rows, SECTORS))
         kinds = np.empty((rows, SECTORS), dtype=np.uint8)
         heading = np.empty((rows, SECTORS))
         state = np.empty((rows, SECTORS), dtype=np.uint8)
         walls = np.empty((rows, 4), dtype=bool)
-        count = sense_batch(
-            xy, theta, unit.real.copy(), unit.imag.copy(), led, self.robots, self._geometry,
-            *self._units, self._key_low, ranges, kinds, heading, state, walls,
-            self._contact_rows, self._contact_normals,
-        )  # fmt: skip
+        out = (ranges, kinds, heading, state, walls, self._contact_rows, self._contact_normals)
+        if self.model == "argos":
+            count = sense_argos(xy, theta, led, self.robots, self._argos, *out)
+        else:
+            unit = np.exp(-1j * theta)  # e^{-i theta}
+            count = sense_batch(
+                xy, theta, unit.real.copy(), unit.imag.copy(), led, self.robots,
+                self._geometry, *self._units, self._key_low, *out,
+            )  # fmt: skip
+        if self.report_scale != 1.0:
+            ranges /= self.report_scale
         normals = self._contact_normals[:count].copy().view(complex).reshape(count)
         contacts = Contacts(self._contact_rows[:count].copy(), normals)
         return Sensed(ranges, kinds, heading, state, contacts, walls)

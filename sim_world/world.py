@@ -61,18 +61,21 @@ class WorldBatch:
         check_fits(config, robots)  # before allocating work arrays for that many
         self.config, self.robots, self.worlds = config, robots, worlds
         self.rows = robots * worlds
-        sensor = config.sensor
+        sensor, scale = config.sensor, config.body_scale
         self._sensor = SensorModel(
             worlds,
             robots,
             config.arena.side,
-            config.robot.radius,
-            sensor.range_max,
+            config.body_radius,
+            sensor.range_max * scale,  # physical reach; readings come back / scale
             sensor.half_width,
-            sensor.range_min,
+            sensor.range_min * scale,
             sensor.clamp_below_min,
             config.physics.collision_slop,
+            sensor.model,
+            scale,
         )
+        self._push = config.physics.push
         self._pickup2 = config.pucks.pickup_radius**2
         self._max_linear = config.robot.max_linear
         self._max_angular = config.robot.max_angular
@@ -185,7 +188,7 @@ class WorldBatch:
         if not np.isfinite(array).all():
             raise ValueError(f"reset option {name} has non-finite values")
         side = self.config.arena.side
-        margin = self.config.robot.radius if name == "poses" else self.config.pucks.radius
+        margin = self.config.body_radius if name == "poses" else self.config.pucks.radius
         xy = array[..., :2]
         if (xy < margin).any() or (xy > side - margin).any():
             raise ValueError(f"reset option {name}: a body would stick out of the arena")
@@ -256,7 +259,7 @@ class WorldBatch:
     def _hold_back(self, velocity: np.ndarray) -> np.ndarray:
         """(B, 2) commanded velocities less their parts into bodies already touched.
 
-        Robots do not push each other or the walls: without this, each tick's
+        Robots do not push each other (unless physics.push) or the walls: without this, each tick's
         command would drive a robot back into a contact the solver had just
         stopped it at, and crowds would compress far beyond the overlap
         tolerance. Contacts come from the last sensing pass, in row order,
@@ -266,7 +269,10 @@ class WorldBatch:
         contacts, walls = self._sensed.contacts, self._sensed.walls
         out = np.empty_like(velocity)
         normals = contacts.normals.view(float).reshape(-1, 2)
-        hold_back(velocity, contacts.rows, normals, walls, out)
+        rows = contacts.rows
+        if self._push:  # robots push each other: only the walls hold back
+            rows, normals = rows[:0], normals[:0]
+        hold_back(velocity, rows, normals, walls, out)
         return out
 
     def _deliver(self, events: Events) -> None:

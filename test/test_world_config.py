@@ -17,6 +17,7 @@ from sim_world import (
     default_config_path,
     load_world_config,
 )
+from sim_world.configio import with_overrides
 
 
 @pytest.fixture
@@ -107,10 +108,36 @@ def test_too_many_robots_is_a_clear_error_not_a_hang():
     config = load_world_config()
     with pytest.raises(PlacementError, match="cannot fit"):
         World(config, 2000).reset(seed=0)
-    # Under the packing bound but beyond what random placement reaches.
-    with pytest.raises(PlacementError, match="placed only"):
+    # Under the packing bound but beyond what even the lattice fallback holds.
+    with pytest.raises(PlacementError, match="hexagonal lattice"):
         World(config, 330).reset(seed=0)
     World(config, 100).reset(seed=0)  # the benchmark's largest swarm fits
+
+
+def test_a_scaled_body_swarm_too_dense_for_random_placement_starts_on_a_lattice():
+    config = with_overrides(load_world_config(), {"body_scale": 2.6165})
+    world = World(config, 36)  # about 55 % of the floor
+    world.reset(seed=0)
+    xy = world.pose[:, :2]
+    gaps = np.hypot(*(xy[:, None] - xy[None]).transpose(2, 0, 1)) + np.eye(36)
+    assert gaps.min() >= 2 * config.body_radius + config.start_clearance - 1e-12
+    low = config.body_radius + config.start_clearance
+    assert (xy >= low - 1e-12).all() and (xy <= config.arena.side - low + 1e-12).all()
+    with pytest.raises(PlacementError, match="hexagonal lattice"):
+        World(config, 43).reset(seed=0)
+
+
+def test_new_world_readings_are_validated():
+    for key, value in (
+        ("sensor.model", "rays"),
+        ("body_scale", 0.0),
+        ("body_scale", 10.0),
+        ("physics.push", "yes"),
+    ):
+        with pytest.raises(ConfigError, match=key.split(".")[-1]):
+            with_overrides(load_world_config(), {key: value})
+    config = load_world_config()
+    assert (config.sensor.model, config.physics.push, config.body_scale) == ("sector", False, 1.0)
 
 
 def test_bad_arguments():

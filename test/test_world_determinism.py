@@ -6,6 +6,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from sim_world import Command, World, WorldBatch, load_world_config
 from sim_world.configio import with_overrides
@@ -107,8 +108,22 @@ def test_separate_processes_give_the_same_run(source_env):
     assert digests == {local_digest(*args)}
 
 
-def test_world_w_of_a_batch_is_the_single_world_with_its_seed():
-    config = load_world_config(arena="arena2")
+READINGS = [
+    {},
+    {"sensor.model": "argos"},
+    {"physics.push": True},
+    {"body_scale": 2.6165},
+    {"body_scale": 2.6165, "sensor.model": "argos", "physics.push": True},
+]
+
+
+def _name(readings):
+    return ",".join(f"{k}={v}" for k, v in readings.items()) or "default"
+
+
+@pytest.mark.parametrize("readings", READINGS, ids=_name)
+def test_world_w_of_a_batch_is_the_single_world_with_its_seed(readings):
+    config = with_overrides(load_world_config(arena="arena2"), readings)
     seeds = [5, 0, 9]
     batch = WorldBatch(config, 10, 3)
     batch.reset(seeds=seeds)
@@ -127,7 +142,24 @@ def test_world_w_of_a_batch_is_the_single_world_with_its_seed():
             np.testing.assert_array_equal(ob.neighbour_state[rows], oa.neighbour_state)
             np.testing.assert_array_equal(eb.picked_up[rows], ea.picked_up)
             np.testing.assert_array_equal(eb.delivered_base[rows], ea.delivered_base)
+            np.testing.assert_array_equal(ob.kinds[rows], oa.kinds)
+            np.testing.assert_array_equal(ob.neighbour_heading[rows], oa.neighbour_heading)
         np.testing.assert_array_equal(batch.pucks[w], world.pucks)
+
+
+@pytest.mark.parametrize("readings", READINGS[1:], ids=_name)
+def test_each_reading_gives_bit_identical_reruns_and_differs_from_the_default(readings):
+    base = load_world_config(arena="arena1")
+    config = with_overrides(base, readings)
+    commands = random_commands(16, 150, 3)
+    runs = []
+    for cfg in (config, config, base):
+        world = World(cfg, 16)
+        world.reset(seed=4)
+        runs.append(run(world, commands))
+    assert_same(runs[0], runs[1])
+    pairs = zip(runs[0], runs[2], strict=True)
+    assert any(not np.array_equal(a.ranges, b.ranges) for (a, _), (b, _) in pairs)
 
 
 def test_threaded_batch_physics_gives_the_same_run():

@@ -1,0 +1,270 @@
+"""The ARGoS3 Krembot plugin's sensor model, compiled (numba): one ray per sensor, LED blobs.
+
+Source: the public Krembot plugin for ARGoS3 (galk-opensource/krembot_sim, read
+in the GitHub mirror yiftachn/krembot_sim_fork): ``krembot/src/krembot/rgba_sensor.cpp``
+(per-sensor reading), ``argos3/src/plugins/robots/foot-bot/simulator/footbot_entity.cpp``
+(geometry), ``argos3/src/plugins/robots/generic/simulator/proximity_default_sensor.cpp``
+(the ray) and ``.../colored_blob_omnidirectional_camera_rotzonly_sensor.cpp`` (blobs).
+The plugin's robot is a foot-bot body; its heights, below, are kept in units of
+the body radius R, so the model has the same shape at any `body_scale`.
+
+Per robot and sensor k (axis at heading + k * 45 deg):
+
+- Range: one ray from the body surface along the axis, ``range_max`` long,
+  stopped by the first robot body or wall; the reading is the distance along
+  it (a body overlapping the ray's start reads 0). Nothing hit: inf.
+- Blobs: every other robot carries 8 lit LEDs on a ring of radius
+  ``LED_RING * R`` at its own heading + j * 45 deg, height ``LED_HEIGHT * R``.
+  The observer's camera, at its centre and height ``CAMERA_HEIGHT * R``, sees
+  an LED whose horizontal distance from the centre is under ``camera_range``
+  (the plugin's ray range + 1.5 R) unless the 3-D segment from camera to LED
+  passes through a robot body (a cylinder of radius R, height
+  ``BODY_HEIGHT * R``, the LED's own robot included, the observer not). A seen
+  LED belongs to sensor k when its bearing is within ``half_width`` of the
+  axis; the nearest seen LED of the sector gives the robot seen there.
+- Combination: a ray that hits within range reads kind robot when the camera
+  sees a robot in that sector (its heading and LED state are reported), else
+  wall; a ray that hits nothing reads kind none, whatever the camera sees.
+
+The segment meets a body only where it is below the body's top, i.e. over its
+last ``1 - T_TOP`` (the part nearest the LED), so the occlusion test is the 2-D
+distance from the body's centre to that part of the segment.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["BODY_HEIGHT", "CAMERA_HEIGHT", "LED_HEIGHT", "LED_RING", "T_TOP", "sense_argos"]
+
+_FOOTBOT_RADIUS = 0.085036758  # footbot_entity.cpp BODY_RADIUS, m
+CAMERA_HEIGHT = 0.288699733 / _FOOTBOT_RADIUS  # OMNIDIRECTIONAL_CAMERA_ELEVATION, in R
+BODY_HEIGHT = 0.146899733 / _FOOTBOT_RADIUS  # BODY_HEIGHT, in R
+LED_HEIGHT = 0.085 / _FOOTBOT_RADIUS  # LED_RING_ELEVATION, in R
+LED_RING = (_FOOTBOT_RADIUS + 0.005) / _FOOTBOT_RADIUS  # LED_RING_RADIUS, in R
+T_TOP = (CAMERA_HEIGHT - BODY_HEIGHT) / (CAMERA_HEIGHT - LED_HEIGHT)
+"""Fraction of the camera-to-LED segment above the top of any body."""
+SECTORS = 8
+_TWO_PI = 2.0 * math.pi
+_TAN_22_5 = math.tan(math.radians(22.5))
+_AXES = np.array([[math.cos(k * math.pi / 4), math.sin(k * math.pi / 4)] for k in range(8)])
+
+
+@njit(cache=True)
+def _wrap(angle):
+    # into (-pi, pi]
+    return math.pi - ((math.pi - angle) % _TWO_PI)
+
+
+@njit(cache=True)
+def _ray_walls(x, y, ux, uy, side):
+    # distance along the unit ray from (x, y) inside the square to its boundary
+    best = np.inf
+    if ux > 0.0:
+        best = min(best, (side - x) / ux)
+    elif ux < 0.0:
+        best = min(best, -x / ux)
+    if uy > 0.0:
+        best = min(best, (side - y) / uy)
+    elif uy < 0.0:
+        best = min(best, -y / uy)
+    return best
+
+
+@njit(cache=True)
+def _ray_disc(x, y, ux, uy, cx, cy, r2):
+    # distance along the unit ray to the disc's boundary; 0 inside it; inf if missed
+    ox, oy = cx - x, cy - y
+    along = ux * ox + uy * oy
+    c = ox * ox + oy * oy - r2
+    if c <= 0.0:
+        return 0.0
+    disc = along * along - c
+    if disc < 0.0 or along <= 0.0:
+        return np.inf
+    return along - math.sqrt(disc)
+
+
+@njit(cache=True)
+def _occluded(xy, near, count, cx, cy, lx, ly, r2):
+    # the camera-to-LED segment's part below the bodies' tops meets a body? Only
+    # bodies near the observer can: that part is within the camera's range.
+    px, py = cx + T_TOP * (lx - cx), cy + T_TOP * (ly - cy)
+    sx, sy = lx - px, ly - py
+    s2 = sx * sx + sy * sy
+    for i in range(count):
+        o = near[i]
+        ox, oy = xy[o, 0] - px, xy[o, 1] - py
+        t = (ox * sx + oy * sy) / s2 if s2 > 0.0 else 0.0
+        t = min(max(t, 0.0), 1.0)
+        dx, dy = ox - t * sx, oy - t * sy
+        if dx * dx + dy * dy < r2:
+            return True
+    return False
+
+
+@njit(cache=True)
+def _led_positions(xy, theta, ring):
+    """(B, 8, 2) centres of every robot's LEDs: at its heading + j * 45 deg, `ring` out."""
+    out = np.empty((xy.shape[0], SECTORS, 2))
+    for b in range(xy.shape[0]):
+        for j in range(SECTORS):
+            angle = theta[b] + j * (_TWO_PI / SECTORS)
+            out[b, j, 0] = xy[b, 0] + ring * math.cos(angle)
+            out[b, j, 1] = xy[b, 1] + ring * math.sin(angle)
+    return out
+
+
+@njit(cache=True)
+def _nearest_sector(along, across):
+    # the sector whose axis is nearest the bearing of (along, across), by comparisons
+    x, y = abs(along), abs(across)
+    if y <= x * _TAN_22_5:
+        return 0 if along > 0.0 else 4
+    if x <= y * _TAN_22_5:
+        return 2 if across > 0.0 else 6
+    if across > 0.0:
+        return 1 if along > 0.0 else 3
+    return 7 if along > 0.0 else 5
+
+
+@njit(cache=True)
+def _blobs(xy, leds, hx, hy, a, near, near_d2, count, geometry, span, blob_d2, blob_row):
+    """Nearest seen LED per sector of observer a (heading unit (hx, hy)): squared
+    distance and robot row (-1: none). `near` holds the robots near a, nearest first."""
+    radius, cos_hw, camera2 = geometry[1], geometry[3], geometry[5]
+    r2, ring = radius * radius, LED_RING * radius
+    cos2 = cos_hw * cos_hw
+    ax, ay = xy[a, 0], xy[a, 1]
+    blob_d2[:] = np.inf
+    blob_row[:] = -1
+    for i in range(count):
+        b = near[i]
+        nearest = math.sqrt(near_d2[i]) - ring  # no LED of b, or of robots after it, is nearer
+        if nearest > 0.0 and nearest * nearest > blob_d2.max():
+            break
+        for j in range(SECTORS):
+            vx, vy = leds[b, j, 0] - ax, leds[b, j, 1] - ay
+            d2 = vx * vx + vy * vy
+            if not d2 < camera2:
+                continue
+            along, across = vx * hx + vy * hy, vy * hx - vx * hy  # the observer's frame
+            k0 = _nearest_sector(along, across)
+            for step in range(-span, span + 1):
+                k = (k0 + step) & (SECTORS - 1)
+                dot = along * _AXES[k, 0] + across * _AXES[k, 1]
+                inside = dot > 0.0 and dot * dot >= d2 * cos2 if cos_hw > 0.0 else dot >= 0.0
+                if not (inside and d2 < blob_d2[k]):
+                    continue
+                if not _occluded(xy, near, count, ax, ay, leds[b, j, 0], leds[b, j, 1], r2):
+                    blob_d2[k] = d2
+                    blob_row[k] = b
+
+
+@njit(cache=True)
+def _near(xy, first, robots, a, reach2, near, near_d2):
+    """The other robots of a's world whose centres are within sqrt(reach2) of a's,
+    into `near` nearest first (ties: lower row first); returns their count."""
+    ax, ay = xy[a, 0], xy[a, 1]
+    count = 0
+    for b in range(first, first + robots):
+        if b == a:
+            continue
+        d2 = (xy[b, 0] - ax) ** 2 + (xy[b, 1] - ay) ** 2
+        if not d2 < reach2:
+            continue
+        i = count
+        while i > 0 and near_d2[i - 1] > d2:  # insertion sort, stable
+            near[i], near_d2[i] = near[i - 1], near_d2[i - 1]
+            i -= 1
+        near[i], near_d2[i] = b, d2
+        count += 1
+    return count
+
+
+@njit(cache=True)
+def _touching(xy, first, robots, a, touch2, contact_rows, contact_normals, contacts):
+    # the same pairs and normals as sim_world.kernels.sense_batch
+    ax, ay = xy[a, 0], xy[a, 1]
+    for b in range(first, first + robots):
+        if b == a:
+            continue
+        dx, dy = xy[b, 0] - ax, xy[b, 1] - ay
+        d2 = dx * dx + dy * dy
+        if d2 < touch2 and d2 > 0.0:
+            distance = math.sqrt(d2)
+            rat = 0.0 / distance
+            scale = 1.0 / (distance + 0.0 * rat)
+            contact_rows[contacts] = a
+            contact_normals[contacts, 0] = (dx + dy * rat) * scale
+            contact_normals[contacts, 1] = (dy - dx * rat) * scale
+            contacts += 1
+    return contacts
+
+
+@njit(cache=True)
+def sense_argos(
+    xy,  # (B, 2) centres, m
+    theta,  # (B,) headings in (-pi, pi], rad
+    led,  # (B,) uint8
+    robots,  # robots per world
+    geometry,  # (side, radius, range_max, cos(half_width), touch2, camera_range^2,
+    #             floor, touch_wall, span): see SensorModel.__init__
+    ranges,  # out (B, 8) float64, from the body surface
+    kinds,  # out (B, 8) uint8
+    heading,  # out (B, 8) float64
+    state,  # out (B, 8) uint8
+    walls,  # out (B, 4) bool
+    contact_rows,  # out (>= contacts,) int64
+    contact_normals,  # out (>= contacts, 2)
+):
+    """Readings of every robot of a batch (module docstring); returns the touching pairs."""
+    side, radius, range_max = geometry[0], geometry[1], geometry[2]
+    touch2, floor, touch_wall = geometry[4], geometry[6], geometry[7]
+    span = int(geometry[8])  # sectors either side of an LED's nearest one to test
+    r2 = radius * radius
+    leds = _led_positions(xy, theta, LED_RING * radius)
+    # robots that can matter to an observer: rays (range_max + 2 R), LEDs in the
+    # camera's range and bodies occluding them (camera range + LED ring + R)
+    reach = math.sqrt(geometry[5]) + (LED_RING + 1.0) * radius
+    reach2 = max(reach, range_max + 2.0 * radius) ** 2
+    near = np.empty(robots, dtype=np.int64)
+    near_d2 = np.empty(robots)
+    blob_d2 = np.empty(SECTORS)
+    blob_row = np.empty(SECTORS, dtype=np.int64)
+    contacts = 0
+    for a in range(xy.shape[0]):
+        ax, ay = xy[a, 0], xy[a, 1]
+        first = a - a % robots
+        walls[a, 0], walls[a, 1] = side - ax < touch_wall, side - ay < touch_wall
+        walls[a, 2], walls[a, 3] = ax < touch_wall, ay < touch_wall
+        contacts = _touching(xy, first, robots, a, touch2, contact_rows, contact_normals, contacts)
+        hx, hy = math.cos(theta[a]), math.sin(theta[a])
+        count = _near(xy, first, robots, a, reach2, near, near_d2)
+        _blobs(xy, leds, hx, hy, a, near, near_d2, count, geometry, span, blob_d2, blob_row)
+        for k in range(SECTORS):
+            ux = hx * _AXES[k, 0] - hy * _AXES[k, 1]  # the sensor's axis
+            uy = hx * _AXES[k, 1] + hy * _AXES[k, 0]
+            sx, sy = ax + radius * ux, ay + radius * uy  # the ray starts on the body surface
+            inside = 0.0 <= sx <= side and 0.0 <= sy <= side
+            hit = _ray_walls(sx, sy, ux, uy, side) if inside else 0.0
+            for i in range(count):
+                b = near[i]
+                hit = min(hit, _ray_disc(sx, sy, ux, uy, xy[b, 0], xy[b, 1], r2))
+            seen = blob_row[k]
+            if hit <= range_max:
+                ranges[a, k] = max(hit, floor)
+                kinds[a, k] = 1 if seen >= 0 else 2
+            else:
+                ranges[a, k] = np.inf
+                kinds[a, k] = 0
+            if hit <= range_max and seen >= 0:
+                heading[a, k] = _wrap(theta[seen] - theta[a])
+                state[a, k] = led[seen]
+            else:
+                heading[a, k] = np.nan
+                state[a, k] = 0
+    return contacts
