@@ -7,7 +7,11 @@ is included. Each case runs `--repeats` times after a warm-up; the best and
 the median are printed, with the machine, the load and the command line.
 
     python bench/bench_world.py [--arena arena1] [--ticks 2000] [--repeats 3] [--threads 1]
-                                [--substeps N]
+                                [--substeps N] [--readings]
+
+``--readings`` runs the 1 x 36 and 20 x 36 cases side by side for the default
+world and each world reading (docs/model.md, "World readings"), with the tick's
+cost relative to the default.
 """
 
 from __future__ import annotations
@@ -32,6 +36,13 @@ from sim_world.placement import start_poses
 from sim_world.seeding import world_rng
 
 TARGETS = {(1, 36): 150_000, (20, 36): 350_000}  # robot-steps/s on the 2-core machine
+READINGS = [
+    ("default", {}),
+    ("sensor.model=argos", {"sensor.model": "argos"}),
+    ("physics.push=true", {"physics.push": True}),
+    ("body_scale=2.6165", {"body_scale": 2.6165}),
+    ("all three", {"sensor.model": "argos", "physics.push": True, "body_scale": 2.6165}),
+]
 
 
 def run_case(config, robots: int, worlds: int, ticks: int, seed: int) -> tuple[float, float]:
@@ -64,6 +75,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--substeps", type=int, help="override physics.substeps (default: the YAML's)"
     )
+    parser.add_argument(
+        "--readings", action="store_true", help="default vs each world reading, side by side"
+    )
     args = parser.parse_args(argv)
     if min(args.ticks, args.batch_ticks, args.repeats) < 1:
         parser.error("--ticks, --batch-ticks and --repeats must be positive")
@@ -86,26 +100,52 @@ def main(argv: list[str] | None = None) -> int:
         f"{'worlds':>6} {'robots':>6} {'ticks':>6} {'best/s':>10} {'median/s':>10} "
         f"{'CPU/s':>10} {'us/tick':>8}"
     )
+    if args.readings:
+        return compare_readings(config, batched, args)
     cases = [(1, n, args.ticks) for n in (4, 16, 36, 100)] + [(20, 36, args.batch_ticks)]
     for worlds, robots, ticks in cases:
         case = batched if worlds > 1 else config
-        run_case(case, robots, worlds, max(ticks // 10, 10), args.seed)  # warm-up
-        runs = [run_case(case, robots, worlds, ticks, args.seed) for _ in range(args.repeats)]
-        times = [wall for wall, _ in runs]
-        steps = robots * worlds * ticks
-        best, median = steps / min(times), steps / statistics.median(times)
-        per_cpu = steps / min(cpu for _, cpu in runs)
-        target = TARGETS.get((worlds, robots))
-        note = f"  (target {target:,})" if target else ""
-        print(
-            f"{worlds:>6} {robots:>6} {ticks:>6} {best:>10,.0f} {median:>10,.0f} "
-            f"{per_cpu:>10,.0f} {1e6 * min(times) / ticks:>8.0f}{note}",
-            flush=True,
-        )
+        print(_row(case, worlds, robots, ticks, args)[0], flush=True)
     print(
         "physics alone (Chipmunk + state in/out), 1 world x 36: "
         f"{physics_only(config):.0f} us/tick"
     )
+    return 0
+
+
+def _row(
+    config, worlds: int, robots: int, ticks: int, args, default: float | None = None
+) -> tuple[str, float]:
+    """One table row for the case and its best us/tick; with `default` (us/tick), the
+    row ends with the cost relative to it."""
+    run_case(config, robots, worlds, max(ticks // 10, 10), args.seed)  # warm-up
+    runs = [run_case(config, robots, worlds, ticks, args.seed) for _ in range(args.repeats)]
+    times = [wall for wall, _ in runs]
+    steps = robots * worlds * ticks
+    best, median = steps / min(times), steps / statistics.median(times)
+    per_cpu = steps / min(cpu for _, cpu in runs)
+    tick = 1e6 * min(times) / ticks
+    target = TARGETS.get((worlds, robots))
+    note = f"  (target {target:,})" if target and default is None else ""
+    if default is not None:
+        note = f"  x{tick / default:.2f}"
+    row = (
+        f"{worlds:>6} {robots:>6} {ticks:>6} {best:>10,.0f} {median:>10,.0f} "
+        f"{per_cpu:>10,.0f} {tick:>8.0f}{note}"
+    )
+    return row, tick
+
+
+def compare_readings(config, batched, args) -> int:
+    """The 1 x 36 and 20 x 36 cases for the default and each reading, side by side."""
+    defaults: dict[int, float] = {}
+    for name, overrides in READINGS:
+        print(f"-- {name}", flush=True)
+        for worlds, ticks in ((1, args.ticks), (20, args.batch_ticks)):
+            case = with_overrides(batched if worlds > 1 else config, overrides, name)
+            row, tick = _row(case, worlds, 36, ticks, args, defaults.get(worlds))
+            defaults.setdefault(worlds, tick)
+            print(row, flush=True)
     return 0
 
 

@@ -15,7 +15,9 @@ from an earlier run).
 
 bench/digest_golden.txt holds the digests of commit 42382e4 (the world and
 robot cores before the speed-up) for --ticks 2000; they depend on numpy's
-SIMD code paths, so check on the same machine and library versions.
+SIMD code paths, so check on the same machine and library versions. The
+world readings' cases (READING_CASES, ROBOT_READING_CASES) were appended when
+the readings were added; the earlier lines did not change.
 """
 
 from __future__ import annotations
@@ -63,6 +65,18 @@ CASES = [
     ("random-a3", "arena3", {"method.name": "random"}, 8, 1, 6),
 ]
 
+# The world readings (docs/model.md, "World readings"), added after the cases
+# above: (name, world-setting overrides, robots, worlds, first seed). World-only
+# cases, and one modular run in the paper's simulator's reading (all three).
+ARGOS_SIMULATOR = {"sensor.model": "argos", "physics.push": True, "body_scale": 2.6165}
+READING_CASES = [
+    ("world-only-argos-4x36", {"sensor.model": "argos"}, 36, 4, 1),
+    ("world-only-push-4x36", {"physics.push": True}, 36, 4, 1),
+    ("world-only-scale2.6165-4x30", {"body_scale": 2.6165}, 30, 4, 1),
+    ("world-only-argos-simulator-2x36", ARGOS_SIMULATOR, 36, 2, 1),
+]
+ROBOT_READING_CASES = [("modular-argos-simulator-a1-batch2", "arena1", ARGOS_SIMULATOR, 36, 2, 0)]
+
 
 def _feed(h: hashlib._Hash, *values: object) -> None:
     for value in values:
@@ -95,9 +109,19 @@ def _decisions(h: hashlib._Hash, d: object) -> None:
     _feed(h, d.previous_productive_time, d.previous_reward)
 
 
-def run_case(arena: str, overrides: dict, robots: int, worlds: int, seed: int, ticks: int) -> str:
+def run_case(
+    arena: str,
+    overrides: dict,
+    robots: int,
+    worlds: int,
+    seed: int,
+    ticks: int,
+    world_overrides: dict | None = None,
+) -> str:
     """The sha256 (hex) of one world + robots run."""
     world_config = load_world_config(arena=arena)
+    if world_overrides:
+        world_config = with_overrides(world_config, world_overrides, "digest")
     config = with_overrides(RobotConfig(), overrides, "digest") if overrides else RobotConfig()
     geometry = ArenaGeometry.from_arena(world_config.arena)
     seeds = list(range(seed, seed + worlds))
@@ -125,11 +149,20 @@ def run_case(arena: str, overrides: dict, robots: int, worlds: int, seed: int, t
     return h.hexdigest()
 
 
-def world_only(robots: int, worlds: int, ticks: int, seed: int, threads: int = 1) -> str:
+def world_only(
+    robots: int,
+    worlds: int,
+    ticks: int,
+    seed: int,
+    threads: int = 1,
+    overrides: dict | None = None,
+) -> str:
     """The sha256 of a random-walk run of the world alone (as bench_world's controller)."""
     config = load_world_config(arena="arena1")
     if threads > 1:
         config = with_overrides(config, {"physics.threads": threads}, "digest")
+    if overrides:
+        config = with_overrides(config, overrides, "digest")
     world = WorldBatch(config, robots, worlds)
     obs, _ = world.reset(seeds=[seed + w for w in range(worlds)])
     rows = robots * worlds
@@ -169,6 +202,15 @@ def main(argv: list[str] | None = None) -> int:
         digest = world_only(robots, worlds, args.ticks, 1, threads)
         lines.append(f"world-only-{worlds}x{robots}-threads{threads} {args.ticks} {digest}")
         print(lines[-1], flush=True)
+    if not args.quick:
+        for name, overrides, robots, worlds, seed in READING_CASES:
+            digest = world_only(robots, worlds, args.ticks, seed, 1, overrides)
+            lines.append(f"{name} {args.ticks} {digest}")
+            print(lines[-1], flush=True)
+        for name, arena, world_overrides, robots, worlds, seed in ROBOT_READING_CASES:
+            digest = run_case(arena, {}, robots, worlds, seed, args.ticks, world_overrides)
+            lines.append(f"{name} {args.ticks} {digest}")
+            print(lines[-1], flush=True)
     if args.save:
         Path(args.save).write_text("\n".join(lines) + "\n")
     if args.check:

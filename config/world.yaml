@@ -11,6 +11,7 @@ world:
     collision_bias: 1.0e-7  # fraction of an overlap left after 1 s
     iterations: 10
     push: false             # true: robots push each other (ARGoS dynamics2d); walls always hold back
+    push_depth: 0.002       # with push: held back from a robot only past this overlap, m
   robot:                    # Krembot
     radius: 0.0325
     mass: 0.3

@@ -85,6 +85,9 @@ class PhysicsConfig(Config):
     """Robots push one another (true, as ARGoS's dynamics2d lets them) or a
     commanded velocity loses its part into the robots it touches (false).
     Walls hold a robot back in both modes (docs/model.md, "World readings")."""
+    push_depth: Annotated[float, Field(ge=0, le=0.05)] = 0.002
+    """With push: a commanded velocity loses its part into a robot only once the
+    two bodies overlap by more than this, m (a jammed crowd resists a push)."""
 
 
 class RobotConfig(Config):

@@ -92,6 +92,8 @@ class SensorModel:
     the body surface), `half_width` (rad) and `clamp_below_min` are as in
     `sim_world.config.SensorConfig`. Bodies within `touch_margin` (m) of each
     other count as touching in `Sensed.contacts` and `Sensed.walls`.
+    Two robots count as touching within `robot_touch_margin` instead, when given
+    (negative: overlapping by more than its size; the push reading's hold-back).
     `model` is ``"sector"`` or ``"argos"`` (`sim_world.argos_sensing`). All
     lengths are physical; the ranges are reported divided by `report_scale`
     (the world's ``body_scale``).
@@ -110,6 +112,7 @@ class SensorModel:
         touch_margin: float = 0.0005,
         model: str = "sector",
         report_scale: float = 1.0,
+        robot_touch_margin: float | None = None,
     ) -> None:
         if model not in ("sector", "argos"):
             raise ValueError(f"unknown sensor model {model!r} (known: sector, argos)")
@@ -118,12 +121,13 @@ class SensorModel:
         self.range_max, self.half_width = range_max, half_width
         self.range_min, self.clamp_below_min = range_min, clamp_below_min
         self.touch_margin = touch_margin
+        robot_touch = touch_margin if robot_touch_margin is None else robot_touch_margin
         self._geometry = np.array(
             [
                 side,
                 radius,
                 (2.0 * radius + range_max) ** 2,  # centre distance possibly in range
-                (2.0 * radius + touch_margin) ** 2,  # touching
+                (2.0 * radius + robot_touch) ** 2,  # touching
                 math.cos(half_width),
                 math.sin(half_width),
                 range_max + radius,  # in range, from the observer's centre
@@ -141,7 +145,7 @@ class SensorModel:
                 radius,
                 range_max,
                 math.cos(half_width),
-                (2.0 * radius + touch_margin) ** 2,
+                (2.0 * radius + robot_touch) ** 2,
                 (range_max + 1.5 * radius) ** 2,  # the plugin's camera range, from the centre
                 range_min if clamp_below_min else 0.0,
                 radius + touch_margin,

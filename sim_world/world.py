@@ -6,7 +6,7 @@ Tick order (one `step`), the same for every world:
    turn rate to +-robot.max_turn_rate_deg; the LED states are stored.
 2. Physics: each robot's velocity is set to its command, along its heading
    at mid-tick (theta + w dt / 2), less its part into bodies it touches
-   (robots do not push; `WorldBatch._hold_back`); the space takes
+   (robots do not push, unless physics.push; `WorldBatch._hold_back`); the space takes
    physics.substeps steps.
 3. Deliveries: a robot carrying a puck whose centre is inside a base drops
    it there; that base's count goes up by one (the first base in the
@@ -74,8 +74,8 @@ class WorldBatch:
             config.physics.collision_slop,
             sensor.model,
             scale,
+            -config.physics.push_depth if config.physics.push else None,
         )
-        self._push = config.physics.push
         self._pickup2 = config.pucks.pickup_radius**2
         self._max_linear = config.robot.max_linear
         self._max_angular = config.robot.max_angular
@@ -259,20 +259,19 @@ class WorldBatch:
     def _hold_back(self, velocity: np.ndarray) -> np.ndarray:
         """(B, 2) commanded velocities less their parts into bodies already touched.
 
-        Robots do not push each other (unless physics.push) or the walls: without this, each tick's
+        Robots do not push each other or the walls: without this, each tick's
         command would drive a robot back into a contact the solver had just
         stopped it at, and crowds would compress far beyond the overlap
         tolerance. Contacts come from the last sensing pass, in row order,
         so the sums are deterministic. A robot held back by several contacts
         at once whose corrected velocity would point backwards stops instead.
+        With physics.push, robots count as touching only once they overlap by
+        more than physics.push_depth, so they push each other until then.
         """
         contacts, walls = self._sensed.contacts, self._sensed.walls
         out = np.empty_like(velocity)
         normals = contacts.normals.view(float).reshape(-1, 2)
-        rows = contacts.rows
-        if self._push:  # robots push each other: only the walls hold back
-            rows, normals = rows[:0], normals[:0]
-        hold_back(velocity, rows, normals, walls, out)
+        hold_back(velocity, contacts.rows, normals, walls, out)
         return out
 
     def _deliver(self, events: Events) -> None:

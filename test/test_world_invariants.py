@@ -3,7 +3,9 @@
 Documented tolerances (docs/model.md, "World"): two robots may overlap by up to
 2 * max_linear * dt / substeps (the closing distance of one physics step, 16.7
 mm with the defaults) plus 4 mm of solver slack; a robot may press into a wall
-by half of that bound. Sensing stays exact while no overlap exceeds a radius.
+by half of that bound. With physics.push (robots push each other until they
+overlap by physics.push_depth, 2 mm) both bounds grow by push_depth. Sensing
+stays exact while no overlap exceeds a radius.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import numpy as np
 import pytest
 
 from sim_world import Command, WorldBatch, load_world_config
+from sim_world.configio import with_overrides
 
 
 def forage_randomly(config, robots, worlds, ticks, seed):
@@ -37,11 +40,18 @@ def forage_randomly(config, robots, worlds, ticks, seed):
         yield batch, previous, observation, events
 
 
-def check_invariants(config, robots, worlds, ticks, seed):
-    side, radius = config.arena.side, config.robot.radius
+def tolerances(config):
+    """(robot-robot, robot-wall) overlap tolerances, m (module docstring)."""
     step = config.robot.max_linear * config.dt / config.physics.substeps
-    robot_tolerance = 2 * step + 0.004
-    wall_tolerance = robot_tolerance / 2
+    robots = 2 * step + 0.004
+    if config.physics.push:
+        robots += config.physics.push_depth
+    return robots, robots / 2
+
+
+def check_invariants(config, robots, worlds, ticks, seed):
+    side, radius = config.arena.side, config.body_radius
+    robot_tolerance, wall_tolerance = tolerances(config)
     worst_overlap = worst_wall = 0.0
     deliveries = pickups = 0
     carried_since = np.full(robots * worlds, -1)  # tick of the pickup being carried
@@ -84,9 +94,47 @@ def test_invariants_short(arena):
     check_invariants(load_world_config(arena=arena), 24, 2, 600, seed=3)
 
 
+READINGS = {
+    "push": {"physics.push": True},
+    "argos": {"sensor.model": "argos"},
+    "scaled-push": {"body_scale": 2.6165, "physics.push": True},
+}
+
+
+@pytest.mark.parametrize("reading", sorted(READINGS))
+@pytest.mark.parametrize("arena", ["arena1", "arena2"])
+def test_invariants_short_under_each_reading(arena, reading):
+    config = with_overrides(load_world_config(arena=arena), READINGS[reading])
+    check_invariants(config, 24, 2, 600, seed=3)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("arena", ["arena1", "arena2", "arena3"])
 def test_invariants_long_crowded(arena):
     config = load_world_config(arena=arena)
     check_invariants(config, 36, 4, 6000, seed=11)
     check_invariants(config, 100, 1, 3000, seed=12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("arena", ["arena1", "arena2", "arena3"])
+def test_invariants_long_crowded_pushing(arena):
+    for reading in ("push", "scaled-push"):
+        config = with_overrides(load_world_config(arena=arena), READINGS[reading])
+        check_invariants(config, 36, 2, 6000, seed=11)
+    pushing = with_overrides(load_world_config(arena=arena), READINGS["push"])
+    check_invariants(pushing, 100, 1, 3000, seed=12)
+
+
+@pytest.mark.parametrize("push", [False, True])
+def test_a_robot_pushes_a_stopped_one_only_with_push(push):
+    config = with_overrides(load_world_config(), {"physics.push": push})
+    world = WorldBatch(config, 2, 1)
+    gap = 2 * config.body_radius + 0.001
+    world.reset(seeds=[0], options={"poses": [[0.2, 0.6, 0.0], [0.2 + gap, 0.6, 0.0]]})
+    for _ in range(20):  # 2 s, the rear robot at top speed, the front one stopped
+        command = Command(np.array([0.25, 0.0]), np.zeros(2), np.ones(2, dtype=np.uint8))
+        observation, _ = world.step(command)
+    moved = observation.pose[1, 0] - (0.2 + gap)
+    # pushed at about a quarter of the pusher's speed (docs/model.md); held back, hardly
+    assert (moved > 0.1) if push else (moved < 0.02), moved
