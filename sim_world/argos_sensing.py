@@ -50,6 +50,7 @@ T_TOP = (CAMERA_HEIGHT - BODY_HEIGHT) / (CAMERA_HEIGHT - LED_HEIGHT)
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
 _TAN_22_5 = math.tan(math.radians(22.5))
+_NEAREST_FIRST = np.array([0, 1, -1, 2, -2, 3, -3, 4])
 _AXES = np.array([[math.cos(k * math.pi / 4), math.sin(k * math.pi / 4)] for k in range(8)])
 
 
@@ -75,17 +76,30 @@ def _ray_walls(x, y, ux, uy, side):
 
 
 @njit(cache=True)
-def _ray_disc(x, y, ux, uy, cx, cy, r2):
-    # distance along the unit ray to the disc's boundary; 0 inside it; inf if missed
-    ox, oy = cx - x, cy - y
-    along = ux * ox + uy * oy
-    c = ox * ox + oy * oy - r2
-    if c <= 0.0:
-        return 0.0
-    disc = along * along - c
-    if disc < 0.0 or along <= 0.0:
-        return np.inf
-    return along - math.sqrt(disc)
+def _ray_robots(xy, hx, hy, a, near, near_d2, count, radius, hits):
+    """Distance along each sensor's ray, from the body surface, to the nearest robot
+    body into `hits` (8,): 0 if one overlaps the ray's start, inf if none is hit."""
+    r2 = radius * radius
+    hits[:] = np.inf
+    ax, ay = xy[a, 0], xy[a, 1]
+    for i in range(count):
+        b = near[i]
+        dx, dy = xy[b, 0] - ax, xy[b, 1] - ay
+        along, across = dx * hx + dy * hy, dy * hx - dx * hy  # the observer's frame
+        if near_d2[i] >= 4.0 * r2:  # apart: within 30 deg of a ray's line to be hit
+            first, tested = _nearest_sector(along, across) - 1, 3
+        else:
+            first, tested = 0, SECTORS
+        for step in range(tested):
+            k = (first + step) & (SECTORS - 1)
+            u = along * _AXES[k, 0] + across * _AXES[k, 1]  # the ray's frame
+            v = across * _AXES[k, 0] - along * _AXES[k, 1]
+            if (u - radius) ** 2 + v * v <= r2:
+                hits[k] = 0.0
+            elif v * v < r2 and u > radius:
+                hit = u - math.sqrt(r2 - v * v) - radius
+                if hit < hits[k]:
+                    hits[k] = hit
 
 
 @njit(cache=True)
@@ -111,10 +125,10 @@ def _led_positions(xy, theta, ring):
     """(B, 8, 2) centres of every robot's LEDs: at its heading + j * 45 deg, `ring` out."""
     out = np.empty((xy.shape[0], SECTORS, 2))
     for b in range(xy.shape[0]):
+        c, s = ring * math.cos(theta[b]), ring * math.sin(theta[b])
         for j in range(SECTORS):
-            angle = theta[b] + j * (_TWO_PI / SECTORS)
-            out[b, j, 0] = xy[b, 0] + ring * math.cos(angle)
-            out[b, j, 1] = xy[b, 1] + ring * math.sin(angle)
+            out[b, j, 0] = xy[b, 0] + (c * _AXES[j, 0] - s * _AXES[j, 1])
+            out[b, j, 1] = xy[b, 1] + (c * _AXES[j, 1] + s * _AXES[j, 0])
     return out
 
 
@@ -135,18 +149,32 @@ def _nearest_sector(along, across):
 def _blobs(xy, leds, hx, hy, a, near, near_d2, count, geometry, span, blob_d2, blob_row):
     """Nearest seen LED per sector of observer a (heading unit (hx, hy)): squared
     distance and robot row (-1: none). `near` holds the robots near a, nearest first."""
-    radius, cos_hw, camera2 = geometry[1], geometry[3], geometry[5]
+    radius, cos_hw, camera2, skip_sin = geometry[1], geometry[3], geometry[5], geometry[9]
     r2, ring = radius * radius, LED_RING * radius
     cos2 = cos_hw * cos_hw
     ax, ay = xy[a, 0], xy[a, 1]
     blob_d2[:] = np.inf
     blob_row[:] = -1
+    seen_reach = math.sqrt(camera2) + ring
     for i in range(count):
         b = near[i]
         nearest = math.sqrt(near_d2[i]) - ring  # no LED of b, or of robots after it, is nearer
-        if nearest > 0.0 and nearest * nearest > blob_d2.max():
+        if near_d2[i] >= seen_reach * seen_reach or (
+            nearest > 0.0 and nearest * nearest > blob_d2.max()
+        ):
             break
-        for j in range(SECTORS):
+        dx, dy = xy[b, 0] - ax, xy[b, 1] - ay
+        if ring < (nearest + ring) * skip_sin:  # all of b's LEDs are in 3 sectors
+            k = _nearest_sector(dx * hx + dy * hy, dy * hx - dx * hy)
+            worst = max(blob_d2[(k - 1) & 7], blob_d2[k], blob_d2[(k + 1) & 7])
+            if nearest > 0.0 and nearest * nearest > worst:
+                continue
+        # b's LEDs nearest the observer first: farther ones then rarely need the
+        # occlusion test (the result does not depend on the order)
+        ex, ey = leds[b, 0, 0] - xy[b, 0], leds[b, 0, 1] - xy[b, 1]  # b's heading, ring long
+        facing = _nearest_sector(-dx * ex - dy * ey, dx * ey - dy * ex)
+        for m in range(SECTORS):
+            j = (facing + _NEAREST_FIRST[m]) & (SECTORS - 1)
             vx, vy = leds[b, j, 0] - ax, leds[b, j, 1] - ay
             d2 = vx * vx + vy * vy
             if not d2 < camera2:
@@ -165,44 +193,35 @@ def _blobs(xy, leds, hx, hy, a, near, near_d2, count, geometry, span, blob_d2, b
 
 
 @njit(cache=True)
-def _near(xy, first, robots, a, reach2, near, near_d2):
+def _near(xy, first, robots, a, reach2, near, near_d2, touch2, rows, normals, contacts):
     """The other robots of a's world whose centres are within sqrt(reach2) of a's,
-    into `near` nearest first (ties: lower row first); returns their count."""
+    into `near` nearest first (ties: lower row first), and the touching pairs
+    (the same pairs and normals as sim_world.kernels.sense_batch) appended to
+    `rows` and `normals`. Returns the count of near robots and of contacts."""
     ax, ay = xy[a, 0], xy[a, 1]
     count = 0
     for b in range(first, first + robots):
         if b == a:
             continue
-        d2 = (xy[b, 0] - ax) ** 2 + (xy[b, 1] - ay) ** 2
+        dx, dy = xy[b, 0] - ax, xy[b, 1] - ay
+        d2 = dx * dx + dy * dy
         if not d2 < reach2:
             continue
+        if d2 < touch2 and d2 > 0.0:
+            distance = math.sqrt(d2)  # the unit normal, divided as numpy divides complex
+            rat = 0.0 / distance
+            scale = 1.0 / (distance + 0.0 * rat)
+            rows[contacts] = a
+            normals[contacts, 0] = (dx + dy * rat) * scale
+            normals[contacts, 1] = (dy - dx * rat) * scale
+            contacts += 1
         i = count
         while i > 0 and near_d2[i - 1] > d2:  # insertion sort, stable
             near[i], near_d2[i] = near[i - 1], near_d2[i - 1]
             i -= 1
         near[i], near_d2[i] = b, d2
         count += 1
-    return count
-
-
-@njit(cache=True)
-def _touching(xy, first, robots, a, touch2, contact_rows, contact_normals, contacts):
-    # the same pairs and normals as sim_world.kernels.sense_batch
-    ax, ay = xy[a, 0], xy[a, 1]
-    for b in range(first, first + robots):
-        if b == a:
-            continue
-        dx, dy = xy[b, 0] - ax, xy[b, 1] - ay
-        d2 = dx * dx + dy * dy
-        if d2 < touch2 and d2 > 0.0:
-            distance = math.sqrt(d2)
-            rat = 0.0 / distance
-            scale = 1.0 / (distance + 0.0 * rat)
-            contact_rows[contacts] = a
-            contact_normals[contacts, 0] = (dx + dy * rat) * scale
-            contact_normals[contacts, 1] = (dy - dx * rat) * scale
-            contacts += 1
-    return contacts
+    return count, contacts
 
 
 @njit(cache=True)
@@ -212,7 +231,7 @@ def sense_argos(
     led,  # (B,) uint8
     robots,  # robots per world
     geometry,  # (side, radius, range_max, cos(half_width), touch2, camera_range^2,
-    #             floor, touch_wall, span): see SensorModel.__init__
+    #             floor, touch_wall, span, skip_sin): see SensorModel.__init__
     ranges,  # out (B, 8) float64, from the body surface
     kinds,  # out (B, 8) uint8
     heading,  # out (B, 8) float64
@@ -225,7 +244,6 @@ def sense_argos(
     side, radius, range_max = geometry[0], geometry[1], geometry[2]
     touch2, floor, touch_wall = geometry[4], geometry[6], geometry[7]
     span = int(geometry[8])  # sectors either side of an LED's nearest one to test
-    r2 = radius * radius
     leds = _led_positions(xy, theta, LED_RING * radius)
     # robots that can matter to an observer: rays (range_max + 2 R), LEDs in the
     # camera's range and bodies occluding them (camera range + LED ring + R)
@@ -233,6 +251,7 @@ def sense_argos(
     reach2 = max(reach, range_max + 2.0 * radius) ** 2
     near = np.empty(robots, dtype=np.int64)
     near_d2 = np.empty(robots)
+    hits = np.empty(SECTORS)
     blob_d2 = np.empty(SECTORS)
     blob_row = np.empty(SECTORS, dtype=np.int64)
     contacts = 0
@@ -241,19 +260,20 @@ def sense_argos(
         first = a - a % robots
         walls[a, 0], walls[a, 1] = side - ax < touch_wall, side - ay < touch_wall
         walls[a, 2], walls[a, 3] = ax < touch_wall, ay < touch_wall
-        contacts = _touching(xy, first, robots, a, touch2, contact_rows, contact_normals, contacts)
         hx, hy = math.cos(theta[a]), math.sin(theta[a])
-        count = _near(xy, first, robots, a, reach2, near, near_d2)
+        count, contacts = _near(
+            xy, first, robots, a, reach2, near, near_d2, touch2, contact_rows, contact_normals,
+            contacts,
+        )  # fmt: skip
         _blobs(xy, leds, hx, hy, a, near, near_d2, count, geometry, span, blob_d2, blob_row)
+        _ray_robots(xy, hx, hy, a, near, near_d2, count, radius, hits)
         for k in range(SECTORS):
             ux = hx * _AXES[k, 0] - hy * _AXES[k, 1]  # the sensor's axis
             uy = hx * _AXES[k, 1] + hy * _AXES[k, 0]
             sx, sy = ax + radius * ux, ay + radius * uy  # the ray starts on the body surface
             inside = 0.0 <= sx <= side and 0.0 <= sy <= side
             hit = _ray_walls(sx, sy, ux, uy, side) if inside else 0.0
-            for i in range(count):
-                b = near[i]
-                hit = min(hit, _ray_disc(sx, sy, ux, uy, xy[b, 0], xy[b, 1], r2))
+            hit = min(hit, hits[k])
             seen = blob_row[k]
             if hit <= range_max:
                 ranges[a, k] = max(hit, floor)

@@ -149,7 +149,14 @@ class SensorModel:
                 (range_max + 1.5 * radius) ** 2,  # the plugin's camera range, from the centre
                 range_min if clamp_below_min else 0.0,
                 radius + touch_margin,
-                math.floor((half_width + math.radians(22.5)) / (TWO_PI / SECTORS) + 1e-9),
+                # sectors either side of an LED's nearest one that it may also be in
+                # (0 at 22.5 deg: an LED exactly on a boundary counts in one sector)
+                max(0, math.ceil((half_width - math.radians(22.5)) / (TWO_PI / SECTORS) - 1e-9)),
+                # a robot whose LEDs are within asin(ring / D) of its bearing, under
+                # this, has them all in the 3 sectors nearest the bearing
+                math.sin(math.radians(67.5) - half_width)
+                if half_width < math.radians(67.5)
+                else -1.0,
             ]
         )
         sector = _SECTOR_UNITS
