@@ -6,7 +6,7 @@ Tick order (one `step`), the same for every world:
    turn rate to +-robot.max_turn_rate_deg; the LED states are stored.
 2. Physics: each robot's velocity is set to its command, along its heading
    at mid-tick (theta + w dt / 2), less its part into bodies it touches
-   (robots do not push; `WorldBatch._hold_back`); the space takes
+   (robots do not push, unless physics.push; `WorldBatch._hold_back`); the space takes
    physics.substeps steps.
 3. Deliveries: a robot carrying a puck whose centre is inside a base drops
    it there; that base's count goes up by one (the first base in the
@@ -62,17 +62,20 @@ class WorldBatch:
         check_fits(config, robots)  # before allocating work arrays for that many
         self.config, self.robots, self.worlds = config, robots, worlds
         self.rows = robots * worlds
-        sensor = config.sensor
+        sensor, scale = config.sensor, config.body_scale
         self._sensor = SensorModel(
             worlds,
             robots,
             config.arena.side,
-            config.robot.radius,
-            sensor.range_max,
+            config.body_radius,
+            sensor.range_max * scale,  # physical reach; readings come back / scale
             sensor.half_width,
-            sensor.range_min,
+            sensor.range_min * scale,
             sensor.clamp_below_min,
             config.physics.collision_slop,
+            sensor.model,
+            scale,
+            -config.physics.push_depth if config.physics.push else None,
         )
         self._pickup2 = config.pucks.pickup_radius**2
         self._max_linear = config.robot.max_linear
@@ -222,7 +225,7 @@ class WorldBatch:
         if not np.isfinite(array).all():
             raise ValueError(f"reset option {name} has non-finite values")
         side = self.config.arena.side
-        margin = self.config.robot.radius if name == "poses" else self.config.pucks.radius
+        margin = self.config.body_radius if name == "poses" else self.config.pucks.radius
         xy = array[..., :2]
         if (xy < margin).any() or (xy > side - margin).any():
             raise ValueError(f"reset option {name}: a body would stick out of the arena")
@@ -299,6 +302,8 @@ class WorldBatch:
         tolerance. Contacts come from the last sensing pass, in row order,
         so the sums are deterministic. A robot held back by several contacts
         at once whose corrected velocity would point backwards stops instead.
+        With physics.push, robots count as touching only once they overlap by
+        more than physics.push_depth, so they push each other until then.
         """
         contacts, walls = self._sensed.contacts, self._sensed.walls
         out = np.empty_like(velocity)
