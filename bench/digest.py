@@ -13,11 +13,11 @@ from an earlier run).
 
     python bench/digest.py [--ticks 2000] [--save FILE | --check FILE] [--quick]
 
-bench/digest_golden.txt holds the digests of commit 42382e4 (the world and
-robot cores before the speed-up) for --ticks 2000; they depend on numpy's
-SIMD code paths, so check on the same machine and library versions. The
-world readings' cases (READING_CASES, ROBOT_READING_CASES) were appended when
-the readings were added; the earlier lines did not change.
+bench/digest_golden.txt holds the digests at the issue-11 defaults for --ticks
+2000; its *-previous-* cases run the defaults before issue 11 and equal the
+digests those defaults gave since commit 42382e4. The robot cases depend on
+numpy's SIMD code paths (issue 15): check on the same CPU family and library
+versions (made on an Intel Xeon with AVX-512).
 """
 
 from __future__ import annotations
@@ -65,17 +65,39 @@ CASES = [
     ("random-a3", "arena3", {"method.name": "random"}, 8, 1, 6),
 ]
 
-# The world readings (docs/model.md, "World readings"), added after the cases
-# above: (name, world-setting overrides, robots, worlds, first seed). World-only
-# cases, and one modular run in the paper's simulator's reading (all three).
-ARGOS_SIMULATOR = {"sensor.model": "argos", "physics.push": True, "body_scale": 2.6165}
+# The readings (docs/model.md, "World readings" and "The readings that decide
+# the claims"): each case names every setting that differs from the defaults.
+# `previous` is the whole reading set of the defaults before issue 11; its
+# cases must reproduce the digests the defaults gave before (the first world-only
+# and robot cases of commit b519376: 8b7674cc... and 0c044f39...).
+PREVIOUS_WORLD = {
+    "sensor.model": "sector",
+    "physics.push": False,
+    "robot.max_turn_rate_deg": 180.0,
+}
+PREVIOUS_ROBOT = {
+    "avoidance.end": "time",
+    "avoidance.collision_ends": "clear",
+    "foraging.heading_gain": 4.0,
+    "foraging.max_angular_speed": 3.0,
+    "council.credit": "executed",
+    "ucb.bonus_scale": "range",
+}
+ARGOS_SIMULATOR = {"body_scale": 2.6165}  # argos sensor and pushing are defaults
+# (name, world-setting overrides, robots, worlds, first seed): world only
 READING_CASES = [
-    ("world-only-argos-4x36", {"sensor.model": "argos"}, 36, 4, 1),
-    ("world-only-push-4x36", {"physics.push": True}, 36, 4, 1),
+    ("world-only-previous-4x36", PREVIOUS_WORLD, 36, 4, 1),
+    ("world-only-sector-4x36", {"sensor.model": "sector"}, 36, 4, 1),
+    ("world-only-nopush-4x36", {"physics.push": False}, 36, 4, 1),
     ("world-only-scale2.6165-4x30", {"body_scale": 2.6165}, 30, 4, 1),
     ("world-only-argos-simulator-2x36", ARGOS_SIMULATOR, 36, 2, 1),
 ]
-ROBOT_READING_CASES = [("modular-argos-simulator-a1-batch2", "arena1", ARGOS_SIMULATOR, 36, 2, 0)]
+# (name, arena, robot overrides, world overrides, robots, worlds, first seed)
+ROBOT_READING_CASES = [
+    ("modular-previous-a1-single", "arena1", PREVIOUS_ROBOT, PREVIOUS_WORLD, 36, 1, 0),
+    ("modular-heading-a1-batch2", "arena1", {"council.clear_vote": "heading"}, {}, 36, 2, 0),
+    ("modular-argos-simulator-a1-batch2", "arena1", {}, ARGOS_SIMULATOR, 36, 2, 0),
+]
 
 
 def _feed(h: hashlib._Hash, *values: object) -> None:
@@ -207,8 +229,8 @@ def main(argv: list[str] | None = None) -> int:
             digest = world_only(robots, worlds, args.ticks, seed, 1, overrides)
             lines.append(f"{name} {args.ticks} {digest}")
             print(lines[-1], flush=True)
-        for name, arena, world_overrides, robots, worlds, seed in ROBOT_READING_CASES:
-            digest = run_case(arena, {}, robots, worlds, seed, args.ticks, world_overrides)
+        for name, arena, over, world_over, robots, worlds, seed in ROBOT_READING_CASES:
+            digest = run_case(arena, over, robots, worlds, seed, args.ticks, world_over)
             lines.append(f"{name} {args.ticks} {digest}")
             print(lines[-1], flush=True)
     if args.save:

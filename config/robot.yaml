@@ -5,8 +5,8 @@ foraging:
   control_period: 0.1          # s; must equal the world's dt
   collision_radius: 0.04       # m from the body surface (paper Section 5.1)
   cruise_speed: 0.1            # m/s (Krembot top speed 0.25)
-  max_angular_speed: 3.0       # rad/s (the world clamps at 180 deg/s)
-  heading_gain: 4.0            # 1/s
+  max_angular_speed: 6.5       # rad/s: a Krembot turns 180 deg in 0.48 s (the world clamps at 375 deg/s)
+  heading_gain: 10.0           # 1/s: 1 / dt, the heading error closed in one tick where the limit allows
   turn_in_place_deg: 30.0      # larger heading errors: stop and turn
   wander_turn_probability: 0.1 # per tick
   wander_max_turn_deg: 90.0
@@ -14,8 +14,8 @@ foraging:
   wall_escape_time: 2.0        # s the escape heading is held
 avoidance:
   action_time: 1.5             # s an avoidance action runs before re-deciding
-  end: time                    # time: after action_time | clear: once no sensor is blocked
-  collision_ends: clear        # C ends: clear (first unblocked tick) | foraging (clear and action over)
+  end: clear                   # time: after action_time | clear: once no sensor is blocked
+  collision_ends: foraging     # C ends: clear (first unblocked tick) | foraging (clear and action over)
   dynamic_window_clearance: 0.1  # m: a sector with nothing nearer is free
 method:
   name: modular                # random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic
@@ -28,11 +28,11 @@ reward:
 ucb:
   rate: 0.1                    # paper: learning rate 0.1
   exploration: 1.0
-  bonus_scale: range           # range (max - min of the rates seen) | std (2 x running std)
+  bonus_scale: std             # range (max - min of the rates seen) | std (2 x running std)
 council:
   sigma: 2.0                   # Algorithm 1
   sigma_unit: deg              # deg (literal) | step (45-degree steps)
-  credit: executed             # arm each learner updates: executed | vote
+  credit: vote                 # arm each learner updates: executed | vote
   clear_vote: sector           # a clear learner votes: sector (its own direction) | heading (keep going)
 r_learning:
   alpha: 0.1

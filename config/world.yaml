@@ -10,15 +10,15 @@ world:
     collision_slop: 0.0005  # m; pymunk's default 0.1 would be 10 cm
     collision_bias: 1.0e-7  # fraction of an overlap left after 1 s
     iterations: 10
-    push: false             # true: robots push each other (ARGoS dynamics2d); walls always hold back
+    push: true              # true: robots push each other (ARGoS dynamics2d); walls always hold back
     push_depth: 0.002       # with push: held back from a robot only past this overlap, m
   robot:                    # Krembot
     radius: 0.0325
     mass: 0.3
     max_linear: 0.25        # top speed, m/s
-    max_turn_rate_deg: 180.0
+    max_turn_rate_deg: 375.0  # a Krembot turns 180 deg in 0.48 s (krembot_sim calibration)
   sensor:
-    model: sector           # sector: exact wedges; argos: one ray per sensor + camera LED blobs
+    model: argos            # sector: exact wedges; argos: one ray per sensor + camera LED blobs
     range_min: 0.07         # nominal near limit, from the body surface
     range_max: 0.255        # from the body surface
     half_width_deg: 22.5    # each of the 8 sectors covers +-22.5 deg

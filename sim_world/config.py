@@ -81,7 +81,7 @@ class PhysicsConfig(Config):
     threads: Annotated[int, Field(ge=1, le=64)] = 1
     """Threads stepping a batch's worlds (each world's space in one thread, so
     runs stay deterministic); 1 when processes already fill the cores."""
-    push: bool = False
+    push: bool = True
     """Robots push one another (true, as ARGoS's dynamics2d lets them) or a
     commanded velocity loses its part into the robots it touches (false).
     Walls hold a robot back in both modes (docs/model.md, "World readings")."""
@@ -99,7 +99,7 @@ class RobotConfig(Config):
     """Body mass, kg (matters only when robots push each other)."""
     max_linear: Positive = 0.25
     """Top linear speed, m/s; commands are clamped to +-this."""
-    max_turn_rate_deg: Annotated[float, Field(gt=0, le=3600)] = 180.0
+    max_turn_rate_deg: Annotated[float, Field(gt=0, le=3600)] = 375.0
     """Top turn rate, deg/s; commands are clamped to +-this."""
 
     @property
@@ -111,7 +111,7 @@ class RobotConfig(Config):
 class SensorConfig(Config):
     """The 8 range sensors."""
 
-    model: Literal["sector", "argos"] = "sector"
+    model: Literal["sector", "argos"] = "argos"
     """``sector``: each sensor reads the nearest robot or wall in its +-half_width
     wedge, exactly. ``argos``: the ARGoS3 Krembot plugin's model, range from one
     ray along the sensor's axis, robots seen by the colour camera's LED blobs

@@ -52,9 +52,9 @@ class ForagingConfig(Config):
     """Metres from the body surface: a robot this close starts a stage, a wall a turn."""
     cruise_speed: float = Field(0.1, gt=0.0, le=0.25)
     """Linear speed while wandering, carrying and avoiding, m/s (Krembot top: 0.25)."""
-    max_angular_speed: float = Field(3.0, gt=0.0)
+    max_angular_speed: float = Field(6.5, gt=0.0)
     """Largest angular speed commanded, rad/s."""
-    heading_gain: float = Field(4.0, gt=0.0)
+    heading_gain: float = Field(10.0, gt=0.0)
     """Proportional heading controller: angular = gain * heading error, 1/s."""
     turn_in_place_deg: float = Field(30.0, gt=0.0, le=180.0)
     """Heading error above which the robot stops and turns in place, degrees."""
@@ -74,10 +74,10 @@ class AvoidanceConfig(Config):
     action_time: float = Field(1.5, gt=0.0)
     """Seconds an avoidance action runs before the robot may re-decide (with
     ``end: clear``, the longest it runs)."""
-    end: Literal["time", "clear"] = "time"
+    end: Literal["time", "clear"] = "clear"
     """When an avoidance action ends: after ``action_time`` (time), or at the first tick
     no sensor is blocked, ``action_time`` at most (clear)."""
-    collision_ends: Literal["clear", "foraging"] = "clear"
+    collision_ends: Literal["clear", "foraging"] = "foraging"
     """When a stage's collision time C ends: at the first tick no sensor is blocked
     (clear), or at the first tick the robot is clear and its action over, so that it
     forages again (foraging: the rest of the manoeuvre counts in C, not in P)."""
@@ -114,7 +114,7 @@ class UCBConfig(Config):
     """Learning rate of the exponentially weighted arm value (paper: 0.1)."""
     exploration: float = Field(1.0, ge=0.0)
     """Bonus weight c: value + c * scale * sqrt(2 ln n / n_a)."""
-    bonus_scale: Literal["range", "std"] = "range"
+    bonus_scale: Literal["range", "std"] = "std"
     """The bonus's scale: the range (max - min) of the reward rates the robot has seen,
     or twice their running standard deviation (std: robust to a rare outlier)."""
 
@@ -126,7 +126,7 @@ class CouncilConfig(Config):
     """Standard deviation of the Gaussian given to each vote (Algorithm 1: 2)."""
     sigma_unit: Literal["deg", "step"] = "deg"
     """Unit of sigma and of the direction differences: deg (literal) or step (45 deg)."""
-    credit: Literal["executed", "vote"] = "executed"
+    credit: Literal["executed", "vote"] = "vote"
     """Which arm each learner updates: the executed action, or its own vote."""
     clear_vote: Literal["sector", "heading"] = "sector"
     """What a clear sensor's learner recommends, "its own direction": the sensor's own

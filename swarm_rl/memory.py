@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .config import UCBConfig
 from .learners import CTUCB1, QLearningCT, RLearning
 from .states import SENSORS
 
@@ -67,7 +68,7 @@ def rows() -> list[MemoryRow]:
         MemoryRow("dynamic_window", "none", 0, 0, 0, 0, True),
     ]
     for state, per in (("binary", 2), ("extended", 9)):
-        shapes = CTUCB1.table_shapes(1, SENSORS, per, 8)
+        shapes = CTUCB1.table_shapes(1, SENSORS, per, 8, UCBConfig().bonus_scale)
         out.append(_row("modular", state, SENSORS * per, shapes, True))
     for name, shapes in (
         ("r_learning", RLearning.table_shapes),

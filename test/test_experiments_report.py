@@ -48,7 +48,7 @@ def make_rows(experiment, mean=paper_like, noise: float = 1.0) -> dict:
             pucks=pucks, pucks_learning=sum(curve),
             stages=10, mean_c_s=1.0, mean_p_s=5.0, learning_stages=100,
             learner_states={"modular": 16}.get(run.method, 256) if run.learns else 0,
-            learner_bytes={"modular": 2064}.get(run.method, 16392) if run.learns else 0,
+            learner_bytes={"modular": 2088}.get(run.method, 16392) if run.learns else 0,
             curve=curve, wall_seconds=0.0, completed=9, total_c_s=9.0, total_p_s=45.0,
             c_fraction=9.0 / 54.0, mean_reward=0.5,
         )  # fmt: skip
@@ -109,7 +109,9 @@ def test_report_and_figures(experiment, tmp_path: Path) -> None:
     # windows 4-6 (8, 10, 10) on, so converged after 6 windows of 20 min; the first
     # quarter (9 windows) averages 7.8.
     assert "| Modular (Δ reward) | arena1 | 2.0 h (8 → 10); fresh 95 |" in text
-    assert "| Modular | binary | 16 | 2,064 | 2,064 |" in text and "Krembot" in text
+    # 8 x 2 x 8 values and counts (2,048 B), the bonus scale's min, max (16 B) and
+    # running statistics (24 B)
+    assert "| Modular | binary | 16 | 2,088 | 2,088 |" in text and "Krembot" in text
     assert "43,046,721" in text
 
 

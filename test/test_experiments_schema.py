@@ -203,3 +203,26 @@ def test_methods_a_reading_skips_run_the_reference_readings_runs(tmp_path: Path)
     assert all(dict(r.world) == {"pucks.count": 30} for r in randoms)
     modular = [r for r in runs if r.reading == "only_modular"]
     assert all(r.world == () and dict(r.robot) == {"council.sigma": 3.0} for r in modular)
+
+
+def test_a_reading_with_a_base_extends_it_and_shares_its_runs(tmp_path: Path) -> None:
+    text = GOOD + (
+        "readings:\n  - {name: default}\n"
+        "  - {name: before, world: {pucks.count: 30}, robot: {council.sigma: 3.0}}\n"
+        "  - {name: vote, base: before, robot: {council.credit: executed},"
+        " applies_to: [modular]}\n"
+    )
+    runs = expand(load_experiment(write(tmp_path, text)))
+    assert len(runs) == 4 + 4 + 2  # random under 'vote' is the base's run, not default's
+    vote = [r for r in runs if r.reading == "vote"]
+    assert {r.method for r in vote} == {"modular"}
+    assert all(dict(r.world) == {"pucks.count": 30} for r in vote)
+    assert all(dict(r.robot) == {"council.sigma": 3.0, "council.credit": "executed"} for r in vote)
+    only = expand(load_experiment(write(tmp_path, text)), ["vote"])
+    assert {r.reading for r in only if r.method == "random"} == {"before"}
+
+
+def test_a_base_must_be_listed_before_the_reading(tmp_path: Path) -> None:
+    text = GOOD + "readings: [{name: a, base: b}, {name: b}]\n"
+    with pytest.raises(ConfigError, match="base 'b' is not a reading listed before it"):
+        load_experiment(write(tmp_path, text))

@@ -45,7 +45,8 @@ def test_aligned_robot_drives_at_cruise_speed_and_turns_in_place_otherwise():
     obs = clear_observation(1, 1, pose=np.array([[0.4, 0.3, 0.0]]))
     obs.carrying[:] = True  # base behind: turn in place, at most max_angular_speed
     cmd = r.act(obs)
-    assert cmd.linear[0] == 0.0 and abs(cmd.angular[0]) == pytest.approx(3.0)
+    limit = RobotConfig().foraging.max_angular_speed
+    assert cmd.linear[0] == 0.0 and abs(cmd.angular[0]) == pytest.approx(limit)
 
 
 def test_wander_is_a_random_walk_at_cruise_speed():
@@ -89,7 +90,7 @@ def test_wall_behind_is_ignored():
 
 
 def test_avoiding_robot_shows_it_and_follows_its_action():
-    r = robot("dynamic_window")
+    r = robot("dynamic_window", **{"avoidance.end": "time"})
     obs = sense(clear_observation(1, 0, pose=np.array([[0.6, 0.6, 0.0]])), 0, 0, 0.02)
     cmd = r.act(obs)
     # dynamic window: sector 0 is blocked, sector 1 (45 deg) is the closest free one

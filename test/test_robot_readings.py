@@ -19,7 +19,7 @@ from swarm_rl.testing import clear_observation
 def test_action_that_ends_once_clear_lets_the_next_stage_begin_at_once():
     script = blocked_during(range(10, 13), 0)  # stage 0 at 10, clear at 13
     script.update(blocked_during(range(20, 31), 2))  # blocked again at 20
-    _, timed = run(script, 60)
+    _, timed = run(script, 60, **{"avoidance.end": "time"})
     _, clear = run(script, 60, **{"avoidance.end": "clear"})
     assert [r.tick for r in timed] == [10, 25]  # waits for the 1.5 s action
     assert [r.tick for r in clear] == [10, 20]  # the action ended at tick 13
@@ -41,8 +41,9 @@ def test_leds_show_avoiding_only_while_the_action_runs():
 def test_collision_time_counts_the_whole_manoeuvre_when_it_ends_at_foraging():
     script = blocked_during(range(10, 13), 0)  # clear at 13, the action runs to 25
     script.update(blocked_during([40], 0))
-    _, clear = run(script, 50)
-    _, foraging = run(script, 50, **{"avoidance.collision_ends": "foraging"})
+    timed = {"avoidance.end": "time"}
+    _, clear = run(script, 50, **timed, **{"avoidance.collision_ends": "clear"})
+    _, foraging = run(script, 50, **timed, **{"avoidance.collision_ends": "foraging"})
     assert clear[1].previous_collision_time == pytest.approx(0.3)
     assert clear[1].previous_productive_time == pytest.approx(2.7)
     assert foraging[1].previous_collision_time == pytest.approx(1.5)  # 10 -> 25
@@ -52,7 +53,7 @@ def test_collision_time_counts_the_whole_manoeuvre_when_it_ends_at_foraging():
 def test_collision_ends_foraging_with_end_clear_equals_end_clear():
     script = blocked_during(range(10, 13), 0)
     script.update(blocked_during([40], 0))
-    _, a = run(script, 50, **{"avoidance.end": "clear"})
+    _, a = run(script, 50, **{"avoidance.end": "clear", "avoidance.collision_ends": "clear"})
     _, b = run(script, 50, **{"avoidance.end": "clear", "avoidance.collision_ends": "foraging"})
     assert [(r.tick, r.previous_collision_time) for r in a[1:]] == [
         (r.tick, r.previous_collision_time) for r in b[1:]

@@ -74,7 +74,7 @@ def test_same_robot_in_two_sectors_counts_once():
 def test_chained_collisions_wait_for_the_running_action():
     script = blocked_during(range(10, 13), 0)  # stage 0 at 10, clear at 13
     script.update(blocked_during(range(20, 31), 2))  # blocked again while acting
-    robot, d = run(script, 60)
+    robot, d = run(script, 60, **{"avoidance.end": "time", "avoidance.collision_ends": "clear"})
     # the action of stage 0 runs until tick 25; stage 1 begins then
     assert [r.tick for r in d] == [10, 25]
     assert d[1].previous_collision_time == pytest.approx(0.3)

@@ -58,7 +58,8 @@ def test_constants_from_the_spec():
     assert config.sensor.half_width == pytest.approx(math.pi / 8)
     assert config.pucks.radius == 0.05
     assert config.physics.collision_slop == 0.0005
-    assert config.robot.max_angular == pytest.approx(math.radians(180))
+    # a Krembot turns 180 degrees in 0.48 s (krembot_sim's calibration, docs/model.md)
+    assert config.robot.max_angular == pytest.approx(math.radians(375))
 
 
 def test_config_is_frozen():
@@ -137,7 +138,7 @@ def test_new_world_readings_are_validated():
         with pytest.raises(ConfigError, match=key.split(".")[-1]):
             with_overrides(load_world_config(), {key: value})
     config = load_world_config()
-    assert (config.sensor.model, config.physics.push, config.body_scale) == ("sector", False, 1.0)
+    assert (config.sensor.model, config.physics.push, config.body_scale) == ("argos", True, 1.0)
 
 
 def test_bad_arguments():

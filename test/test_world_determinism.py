@@ -110,10 +110,10 @@ def test_separate_processes_give_the_same_run(source_env):
 
 READINGS = [
     {},
-    {"sensor.model": "argos"},
-    {"physics.push": True},
+    {"sensor.model": "sector"},
+    {"physics.push": False},
     {"body_scale": 2.6165},
-    {"body_scale": 2.6165, "sensor.model": "argos", "physics.push": True},
+    {"body_scale": 2.6165, "sensor.model": "sector", "physics.push": False},
 ]
 
 

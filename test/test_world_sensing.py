@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from sim_world import KIND_NONE, KIND_ROBOT, KIND_WALL, Command, World, load_world_config
+from sim_world.configio import with_overrides
 from sim_world.sensing import SensorModel
 
 RAYS = 721  # per sector, edges included
@@ -156,7 +157,7 @@ def test_batched_sensing_matches_each_world_alone():
 
 
 def test_world_observation_matches_brute_force_after_driving():
-    config = load_world_config(arena="arena2")
+    config = with_overrides(load_world_config(arena="arena2"), {"sensor.model": "sector"})
     world = World(config, 24)
     world.reset(seed=5)
     rng = np.random.default_rng(0)

@@ -148,7 +148,11 @@ class Reading(Config):
     the experiment's and the variant's."""
     applies_to: tuple[Method, ...] | None = None
     """Methods whose runs take the overrides (default: all). For the others the run is
-    the first reading's run: same settings, same run id, run once."""
+    the base reading's run (or the first reading's): same settings, same run id, run once."""
+    base: str | None = None
+    """A reading listed before this one that this one extends: the base's overrides
+    first, this reading's over them; methods outside `applies_to` run the base's runs.
+    None: no base (methods outside `applies_to` run the first reading's runs)."""
 
     def applies(self, method: str) -> bool:
         """Whether this reading's overrides apply to `method`'s runs."""
@@ -222,6 +226,14 @@ class Experiment(Config):
             repeated = sorted({n for n in names if names.count(n) > 1})
             if repeated:
                 raise ValueError(f"{section}: repeated names {repeated}")
+        earlier: set[str] = set()
+        for reading in self.readings:
+            if reading.base is not None and reading.base not in earlier:
+                raise ValueError(
+                    f"readings: {reading.name}: base {reading.base!r} is not a reading listed "
+                    "before it"
+                )
+            earlier.add(reading.name)
         return self
 
     def reading(self, name: str | None = None) -> Reading:

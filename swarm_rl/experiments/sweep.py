@@ -202,12 +202,9 @@ def runs_of_line(
     other methods' runs are the reference reading's (same ids, run once).
     """
     protocol = experiment.protocol
-    reading = reading or experiment.reading()
-    if not reading.applies(line.method):
-        reading = experiment.reading()
-    applies = reading.applies(line.method)
-    world = _pairs(experiment.world, reading.world if applies else {})
-    robot = _pairs(dict(line.robot), reading.robot if applies else {})
+    name, world_over, robot_over = _effective(experiment, reading or experiment.reading(), line)
+    world = _pairs(experiment.world, world_over)
+    robot = _pairs(dict(line.robot), robot_over)
     return [
         RunSpec(
             arena=arena,
@@ -221,10 +218,27 @@ def runs_of_line(
             curve_window_minutes=protocol.curve_window_minutes,
             world=world,
             robot=robot,
-            reading=reading.name,
+            reading=name,
         )
         for seed in experiment.sweep.seeds.values()
     ]
+
+
+def _effective(experiment: Experiment, reading: Reading, line: Line) -> tuple[str, dict, dict]:
+    """(reading whose run this is, world overrides, robot overrides) of `line` under `reading`.
+
+    A reading that does not apply to the line's method gives its base's run (no base:
+    the first reading's); one that applies adds its overrides over its base's.
+    """
+    first = experiment.reading()
+    base = experiment.reading(reading.base) if reading.base is not None else None
+    if not reading.applies(line.method):
+        fallback = base or (first if reading is not first else None)
+        return _effective(experiment, fallback, line) if fallback else (reading.name, {}, {})
+    world, robot = {}, {}
+    if base is not None:
+        _, world, robot = _effective(experiment, base, line)
+    return reading.name, {**world, **reading.world}, {**robot, **reading.robot}
 
 
 def expand(experiment: Experiment, readings: Iterable[str] | None = None) -> list[RunSpec]:
