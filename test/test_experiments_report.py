@@ -161,3 +161,13 @@ def test_report_matrix_by_readings_fresh_and_stage_tables(experiment, tmp_path: 
     assert "| C / (C + P) | 0.167 |" in text
     assert "paper_fresh_arena2.png" in text and "paper_fresh_arena2_heading.png" in text
     assert text.count("### Collision stages per method") == 1  # the first reading only
+
+
+def test_a_probe_gets_its_learned_minus_fresh_table(experiment, tmp_path: Path) -> None:
+    rows = make_rows(experiment)
+    probe = with_overrides(experiment, {"name": "long"})  # paper.yaml: 12 h of learning
+    text = render_report(
+        experiment, rows, tmp_path / "img", tmp_path / "r.md", "cmd", probes=[(probe, rows)]
+    )
+    section = text[text.index("### Learned minus fresh tables (12 h of learning, `long`)") :]
+    assert "| Modular (Δ reward, vectorial actions) | arena1 | +4.7 [+1.8, +7.5]" in section

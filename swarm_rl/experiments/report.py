@@ -308,6 +308,11 @@ def render_report(
                 parts += _curves(
                     probe, rows_of, figures, f"## Learning-curve probe `{probe.name}`"
                 )
+                hours = f"{probe.protocol.learning_hours:g} h of learning, `{probe.name}`"
+                first = probe.reading()
+                parts += fresh_section(
+                    probe, rows_of, first, figures, suffix(probe, first), title=hours
+                )
             parts += _memory(experiment, rows, figures)
         parts += _figures(experiment, figures, reading)
     return "\n".join(parts).rstrip() + "\n"

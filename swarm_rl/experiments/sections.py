@@ -86,9 +86,16 @@ def _ci_cell(experiment, line, arena, robots, rows, reading) -> str:
 
 
 def fresh_section(
-    experiment: Experiment, rows: dict, reading: Reading, figures: str, tail: str
+    experiment: Experiment,
+    rows: dict,
+    reading: Reading,
+    figures: str,
+    tail: str,
+    title: str | None = None,
 ) -> list[str]:
-    """Learned minus fresh per learning line, arena and robot count, with its figure."""
+    """Learned minus fresh per learning line, arena and robot count, with its figure.
+
+    `title` names the section (default: the reading's label)."""
     counts = experiment.sweep.robots
     body = []
     for line in (line for line in all_lines(experiment) if line.learns):
@@ -97,7 +104,7 @@ def fresh_section(
             if any(c != "–" for c in cells):
                 body.append([label_of(line, True, True), arena, *cells])
     out = [
-        f"### Learned minus fresh tables ({reading.title})",
+        f"### Learned minus fresh tables ({title or reading.title})",
         "",
         "Pucks delivered in the evaluation with the learned tables minus with fresh "
         "(untrained) tables, the two arms of each seed run from identical copies of the "
