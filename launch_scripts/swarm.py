@@ -29,6 +29,9 @@ import sys
 import time
 from pathlib import Path
 
+from sim_world.config import load_world_config
+from sim_world.configio import ConfigError
+from sim_world.placement import PlacementError, check_fits
 from swarm_rl.ros import processes
 
 GRACE = 10.0  # wall seconds a node gets to stop after SIGINT
@@ -66,6 +69,14 @@ def _check(parser: argparse.ArgumentParser, options: argparse.Namespace) -> None
         parser.error(f"--duration {options.duration}: must be positive (simulated seconds)")
     if options.per_process < 1:
         parser.error(f"--per-process {options.per_process}: need at least 1")
+    try:  # before thousands of processes are started for a swarm that cannot exist
+        world = load_world_config(None, options.arena)
+    except ConfigError as error:
+        parser.error(f"--arena {options.arena}: {error}")
+    try:
+        check_fits(world, options.robots)
+    except PlacementError as error:
+        parser.error(f"--robots {options.robots}: {error}")
     if options.out.exists() and any(options.out.iterdir()):
         parser.error(f"--out {options.out}: exists and is not empty; choose a new directory")
 

@@ -66,18 +66,24 @@ def _tuples(value: Any) -> Any:
     return value
 
 
-def _describe(error: ValidationError, source: str) -> str:
+def _describe(error: ValidationError, source: str, key_prefix: str = "") -> str:
     lines = []
     for item in error.errors():
-        key = ".".join(str(part) for part in item["loc"]) or "<top level>"
+        key = key_prefix + ".".join(str(part) for part in item["loc"]) or "<top level>"
         got = item.get("input")
         shown = "" if isinstance(got, dict) else f" (got {got!r})"
         lines.append(f"{source}: {key}: {item['msg']}{shown}")
     return "\n".join(lines)
 
 
-def from_mapping(cls: type[C], data: Mapping[str, Any] | None, source: str = "<mapping>") -> C:
-    """Validate a plain mapping (as YAML gives) into `cls`; `source` names it in errors."""
+def from_mapping(
+    cls: type[C], data: Mapping[str, Any] | None, source: str = "<mapping>", key_prefix: str = ""
+) -> C:
+    """Validate a plain mapping (as YAML gives) into `cls`; `source` names it in errors.
+
+    `key_prefix` is put before every dotted key in the messages (``world.``
+    for the ROS parameters ``world.<key>``).
+    """
     if data is None:
         data = {}
     if not isinstance(data, Mapping):
@@ -85,7 +91,7 @@ def from_mapping(cls: type[C], data: Mapping[str, Any] | None, source: str = "<m
     try:
         return cls.model_validate(_tuples(dict(data)))
     except ValidationError as error:
-        raise ConfigError(_describe(error, source)) from None
+        raise ConfigError(_describe(error, source, key_prefix)) from None
 
 
 def load(cls: type[C], path: str | os.PathLike[str], section: str | None = None) -> C:
@@ -132,6 +138,8 @@ class FieldInfo:
     """The value in the given configuration instance."""
     description: str
     """The field's docstring."""
+    metadata: tuple[Any, ...] = ()
+    """The field's constraints (``annotated_types`` ``Ge``, ``Gt``, ``Le``, ``Lt``, ...)."""
 
 
 def fields(config: Config, prefix: str = "") -> Iterator[FieldInfo]:
@@ -142,23 +150,26 @@ def fields(config: Config, prefix: str = "") -> Iterator[FieldInfo]:
         if isinstance(value, Config):
             yield from fields(value, key + ".")
         else:
-            yield FieldInfo(key, info.annotation, value, (info.description or "").strip())
+            description = (info.description or "").strip()
+            yield FieldInfo(key, info.annotation, value, description, tuple(info.metadata))
 
 
-def with_overrides(config: C, overrides: Mapping[str, Any], source: str = "overrides") -> C:
-    """A copy of `config` with dotted keys replaced, validated like a file."""
+def with_overrides(
+    config: C, overrides: Mapping[str, Any], source: str = "overrides", key_prefix: str = ""
+) -> C:
+    """A copy of `config` with dotted keys replaced, validated like a file (see `from_mapping`)."""
     data = config.model_dump()
     for key, value in overrides.items():
         node = data
         parts = key.split(".")
         for part in parts[:-1]:
             if not isinstance(node.get(part), dict):
-                raise ConfigError(f"{source}: {key}: no such setting")
+                raise ConfigError(f"{source}: {key_prefix}{key}: no such setting")
             node = node[part]
         if parts[-1] not in node or isinstance(node[parts[-1]], dict):
-            raise ConfigError(f"{source}: {key}: no such setting")
+            raise ConfigError(f"{source}: {key_prefix}{key}: no such setting")
         node[parts[-1]] = value
-    return from_mapping(type(config), data, source)
+    return from_mapping(type(config), data, source, key_prefix)
 
 
 def _boolean(text: str) -> bool:

@@ -25,7 +25,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -34,6 +33,7 @@ from visualization_msgs.msg import MarkerArray
 
 from sim_world.config import WorldConfig, load_world_config
 from sim_world.configio import ConfigError, with_overrides
+from sim_world.placement import PlacementError
 from sim_world.ros import params, runtime, topics
 from sim_world.ros.conversions import (
     CommandLimits,
@@ -71,8 +71,8 @@ class ArenaNode(Node):
         # the YAML files' (and the command line's, for robots and seed).
         self.config = params.configure(self, config, "world.")
         self.settings = params.configure(self, settings, "arena.")
-        self.robots = self._int_parameter("robots", robots, "Robots in the world, ids 0..N-1.", 1)
-        self.seed = self._int_parameter("seed", seed, "Root seed of the run.", 0)
+        self.robots = params.scalar(self, "robots", robots, "Robots in the world, ids 0..N-1.", 1)
+        self.seed = params.scalar(self, "seed", seed, "Root seed of the run.", 0)
         config, settings = self.config, self.settings
         self.world = build_world(config, self.robots)
         robots = self.robots
@@ -109,13 +109,6 @@ class ArenaNode(Node):
         self.next_status = 0.0
         self.next_progress = 0.0
         self.started = time.monotonic()
-
-    def _int_parameter(self, name: str, default: int, description: str, low: int) -> int:
-        descriptor = ParameterDescriptor(description=description, read_only=True)
-        value = self.declare_parameter(name, default, descriptor).value
-        if not isinstance(value, int) or value < low:
-            raise StartupError(f"parameter {name}: expected an integer >= {low}, got {value!r}")
-        return value
 
     def _on_command(self, robot: int, msg: RobotCommand) -> None:
         self.collector.offer(robot, msg, time.monotonic(), msg.sender or None)
@@ -296,7 +289,7 @@ def build_world(config: WorldConfig, robots: int) -> Any:
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run sim_world arena``; exits 2 when the run cannot start."""
-    own, _ = runtime.start(args)
+    own, _ = runtime.start(args, "arena")
     parser = runtime.parser("arena", "The world simulator node of a swarm run.")
     parser.add_argument("--robots", type=int, default=4, help="robots in the world (default 4)")
     parser.add_argument("--arena", default="arena1", help="arena name in world.yaml")
@@ -321,7 +314,7 @@ def main(args: list[str] | None = None) -> None:
         node = ArenaNode(config, settings, options.robots, options.seed)
         executor.add_node(node)
         summary = node.run(executor, stop)
-    except (StartupError, ConfigError) as error:
+    except (StartupError, ConfigError, PlacementError) as error:
         log.error("%s", error)
         runtime.abort(executor, 2)
     log.info(

@@ -9,15 +9,19 @@ the EventsExecutor runs fastest here) checks it, finishes what it was doing
 from __future__ import annotations
 
 import argparse
+import contextlib
 import logging
 import os
+import re
 import signal
 import sys
+import tempfile
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from types import FrameType
 
 import rclpy
+from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import Executor
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
@@ -53,16 +57,61 @@ class StopFlag:
         return self
 
 
-def start(argv: Sequence[str] | None) -> tuple[list[str], list[str]]:
+def start(argv: Sequence[str] | None, prog: str = "node") -> tuple[list[str], list[str]]:
     """Initialise rclpy without its signal handlers; split argv into (own args, ROS args).
 
     Returns the non-ROS arguments (without the program name) and the full
-    argument list handed to rclpy (it parses ``--ros-args ...``).
+    argument list handed to rclpy (it parses ``--ros-args ...``). ROS
+    arguments rcl cannot parse (bad ``-p`` quoting, a ``--params-file`` that
+    is not valid) end the process with a one-line error naming `prog`, status 2.
     """
     args = list(sys.argv if argv is None else argv)
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    failed = None
+    with _held_stderr() as held:  # rcl logs a line of its own before raising
+        try:
+            rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+        except RCLError as error:
+            held.drop()
+            failed = rcl_message(error)
+    if failed is not None:
+        print(f"{prog}: bad ROS arguments: {failed}", file=sys.stderr)
+        raise SystemExit(2)
     logging.basicConfig(level=logging.INFO, format="[%(name)s] %(levelname)s: %(message)s")
     return remove_ros_args(args)[1:], args
+
+
+class _Held:
+    """What C code writes to file descriptor 2 under `_held_stderr`: replayed unless dropped."""
+
+    keep = True
+
+    def drop(self) -> None:
+        """Do not replay what was written."""
+        self.keep = False
+
+
+@contextlib.contextmanager
+def _held_stderr() -> Iterator[_Held]:
+    held = _Held()
+    saved = os.dup(2)
+    sys.stderr.flush()
+    with tempfile.TemporaryFile() as file:
+        os.dup2(file.fileno(), 2)
+        try:
+            yield held
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            file.seek(0)
+            if held.keep:
+                os.write(2, file.read())
+
+
+def rcl_message(error: Exception) -> str:
+    """rcl's error text on one line, without its source locations (``, at /src/x.c:12``)."""
+    text = re.sub(r",? at \S+\.c:\d+", "", str(error))
+    text = text.removeprefix("failed to initialize rcl: ")
+    return " ".join(text.split())
 
 
 def make_executor() -> Executor:

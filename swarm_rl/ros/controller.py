@@ -29,13 +29,13 @@ import time
 from pathlib import Path
 from typing import Any
 
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from swarm_msgs.msg import DecisionRecord, RobotCommand, RobotObservation
 
 from sim_world.config import load_world_config
 from sim_world.configio import ConfigError, with_overrides
+from sim_world.placement import PlacementError, check_fits
 from sim_world.ros import params, runtime, topics
 from sim_world.ros.settings import ControllerNodeConfig, load_ros_config
 from swarm_rl.config import RobotConfig, load_robot_config
@@ -78,6 +78,10 @@ class ControllerNode(Node):
         self.config = params.configure(self, config, "robot.")
         self.settings = params.configure(self, settings, "controller.")
         world = load_world_config(world_file or None, arena)
+        try:  # an id that cannot exist in this arena is a typo
+            check_fits(world, self.robot + 1)
+        except PlacementError as error:
+            raise ConfigError(f"controller: robot_id {self.robot}: {error}") from None
         self.dt = world.dt
         self.geometry = ArenaGeometry.from_arena(world.arena)
         self.shared: SharedBrain | None = None
@@ -107,8 +111,7 @@ class ControllerNode(Node):
         self.thinking = Thinking()
 
     def _declare(self, name: str, default: Any, description: str) -> Any:
-        descriptor = ParameterDescriptor(description=description, read_only=True)
-        return self.declare_parameter(name, default, descriptor).value
+        return params.scalar(self, name, default, description)
 
     def _robot_id(self, given: int | None) -> int:
         from_ns = topics.robot_from_namespace(self.get_namespace())
@@ -224,6 +227,12 @@ def build(options: Any) -> list[ControllerNode]:
     config = with_overrides(config, {k: v for k, v in given.items() if v is not None})
     settings = load_ros_config(options.ros_config).controller
     hosted = parse_ids(options.robots) if options.robots else [options.robot_id]
+    if options.robots:  # refused before thousands of nodes are built
+        try:
+            world = load_world_config(options.world_config or None, options.arena)
+            check_fits(world, max(hosted) + 1)
+        except PlacementError as error:
+            raise ConfigError(f"controller: --robots {options.robots}: {error}") from None
     batch = len(hosted) > 1 and not options.no_batch
     nodes = []
     for robot in hosted:
@@ -274,7 +283,7 @@ def share_clock(nodes: list[Node]) -> None:
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run swarm_rl controller``; exits 2 on a configuration error."""
-    own, _ = runtime.start(args)
+    own, _ = runtime.start(args, "controller")
     _, options = _options(own)
     stop = runtime.StopFlag().install()
     executor = runtime.make_executor()

@@ -117,7 +117,7 @@ class Recorder(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run swarm_rl recorder --out BAG_DIR [--robots N]``."""
-    own, _ = runtime.start(args)
+    own, _ = runtime.start(args, "recorder")
     parser = runtime.parser("recorder", "Record every topic of the run into a rosbag2 bag (MCAP).")
     parser.add_argument("--out", required=True, type=Path, help="bag directory (must not exist)")
     parser.add_argument("--robots", type=int, default=0, help="robots in the run (0: unknown)")
