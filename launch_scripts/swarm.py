@@ -24,14 +24,19 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
+from types import FrameType
 
 from sim_world.config import load_world_config
 from sim_world.configio import ConfigError
 from sim_world.placement import PlacementError, check_fits
+from sim_world.ros import lifeline
 from swarm_rl.ros import processes
 
 GRACE = 10.0  # wall seconds a node gets to stop after SIGINT
@@ -125,27 +130,81 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
     return out
 
 
+PARENT_DIED = signal.SIGUSR1
+"""What the launcher re-run in a namespace gets when its first run dies (`lifeline`).
+
+Not SIGTERM: the kernel sends it once per thread of the dead parent, and a
+repeated stop signal would kill the run instead of stopping it.
+"""
+
+
+class Signals:
+    """SIGINT, SIGTERM, SIGHUP: the first stops the run cleanly, a second kills every process.
+
+    `PARENT_DIED` stops the run as the first signal does, and never escalates.
+    """
+
+    def __init__(self, group: processes.Group) -> None:
+        self.group = group
+        self.received: list[int] = []
+        self.stop = threading.Event()
+        """Set by the first signal, or when the arena exits."""
+
+    def install(self) -> Signals:
+        """Handle the stop signals (before any process is started)."""
+        for signum in (*processes.STOP_SIGNALS, PARENT_DIED):
+            signal.signal(signum, self.handler)
+        return self
+
+    def handler(self, signum: int, _frame: FrameType | None) -> None:
+        """Stop, or escalate; os.write because print is not safe in a signal handler."""
+        if signum == PARENT_DIED and PARENT_DIED in self.received:
+            return
+        self.received.append(signum)
+        name = signal.Signals(signum).name
+        if signum == PARENT_DIED:
+            name = "the launcher that started this one died"
+        if len(self.received) == 1:
+            os.write(1, f"[swarm] {name}: stopping every process (again: kill)\n".encode())
+            self.stop.set()
+        else:
+            os.write(1, f"[swarm] {name} again: killing every process\n".encode())
+            self.group.kill_all()
+
+    def watch(self, name: str) -> None:
+        """Set `stop` when process `name` exits (from a thread of its own)."""
+        proc = self.group.procs[name]
+        threading.Thread(target=lambda: (proc.wait(), self.stop.set()), daemon=True).start()
+
+
 def run(options: argparse.Namespace) -> int:
-    """Start every process, wait for the arena, stop the rest; the arena's exit code."""
+    """Start every process, wait for the arena (or a signal), stop the rest; the exit code.
+
+    That is the arena's exit code, or 128 + the signal's number after a signal.
+    """
     options.out.mkdir(parents=True, exist_ok=True)
     logs = options.out / "logs"
     logs.mkdir(exist_ok=True)
     group = processes.Group(logs, processes.child_environment())
+    signals = Signals(group).install()
     started = time.monotonic()
     try:
         for name, argv in commands(options).items():
+            if signals.received:
+                break
             group.start(name, argv, echo=name == "arena" and not options.quiet)
-        code = group.wait("arena")
-    except KeyboardInterrupt:
-        print("[swarm] interrupted: stopping every process", flush=True)
-        code = 130
+        else:
+            signals.watch("arena")
+            signals.stop.wait()
     finally:
         group.stop_all(GRACE)
     print(f"[swarm] all processes stopped after {time.monotonic() - started:.1f} s wall time")
     for name, rc in group.exit_codes().items():
         if rc not in (0, None):
             print(f"[swarm] {name} exited with {rc} (log: {logs / (name + '.log')})")
-    return code
+    if signals.received:
+        return 128 + signals.received[0]
+    return group.exit_codes()["arena"]
 
 
 def report(options: argparse.Namespace) -> None:
@@ -160,6 +219,7 @@ def report(options: argparse.Namespace) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
+    lifeline.follow_parent(PARENT_DIED)  # the re-run in a namespace follows its first run
     parser = _parser()
     options = parser.parse_args(argv)
     _check(parser, options)
@@ -169,8 +229,12 @@ def main(argv: list[str] | None = None) -> int:
                          "run inside one or pass --allow-network")  # fmt: skip
         return processes.rerun_isolated(sys.argv if argv is None else [sys.argv[0], *argv])
     code = run(options)
-    if code == 0 and not options.no_record:
-        report(options)
+    stopped = code > 128  # by a signal: the bag was closed, summarise what there is
+    if (code == 0 or stopped) and not options.no_record:
+        try:
+            report(options)
+        except Exception as error:  # one line, whatever the bag reader raised
+            print(f"[swarm] no summary of {options.out / 'bag'}: {error}", file=sys.stderr)
     return code
 
 

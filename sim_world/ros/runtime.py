@@ -1,9 +1,12 @@
 """Process plumbing shared by every node of the run: start-up, executor, clean stop.
 
-rclpy's own signal handlers are turned off: SIGINT and SIGTERM only set a
-flag, and each node's loop (`spin_once` with a short timeout, which is how
-the EventsExecutor runs fastest here) checks it, finishes what it was doing
-(a recorder closes its bag, a controller saves its learner) and returns.
+rclpy's own signal handlers are turned off: SIGINT, SIGTERM and SIGHUP only
+set a flag, and each node's loop (`spin_once` with a short timeout, which is
+how the EventsExecutor runs fastest here) checks it, finishes what it was
+doing (a recorder closes its bag, a controller saves its learner) and
+returns. A process still running `STOP_DEADLINE` seconds after the first
+signal (hung in DDS teardown, say) exits on its own. Started by a launcher,
+a node also stops when the launcher dies (`sim_world.ros.lifeline`).
 """
 
 from __future__ import annotations
@@ -26,9 +29,21 @@ from rclpy.executors import Executor
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
+from sim_world.ros import lifeline
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+"""The signals that stop a node cleanly."""
+STOP_DEADLINE = 20.0
+"""Wall seconds from the first stop signal after which a process that has not exited does."""
+
+
+def _give_up(name: str) -> None:
+    os.write(2, f"[runtime] not stopped {STOP_DEADLINE:g} s after {name}: exiting\n".encode())
+    os._exit(1)
+
 
 class StopFlag:
-    """Set by SIGINT or SIGTERM (or by code); the node loops poll it."""
+    """Set by SIGINT, SIGTERM or SIGHUP (or by code); the node loops poll it."""
 
     def __init__(self) -> None:
         self.reason = ""
@@ -42,18 +57,24 @@ class StopFlag:
             self.reason = reason
 
     def install(self) -> StopFlag:
-        """Make SIGINT and SIGTERM set this flag.
+        """Make SIGINT, SIGTERM and SIGHUP set this flag.
 
         Repeated signals change nothing: a Ctrl-C reaches every process of the
         terminal's group and the launcher then signals its nodes once more; a
-        node that does not stop is killed by whoever started it.
+        node that does not stop is killed by whoever started it, or gives up
+        by itself `STOP_DEADLINE` seconds after the first signal.
         """
 
         def handler(signum: int, _frame: FrameType | None) -> None:
+            if not self.reason:
+                name = signal.Signals(signum).name
+                watchdog = threading.Timer(STOP_DEADLINE, _give_up, (name,))
+                watchdog.daemon = True
+                watchdog.start()
             self.set(signal.Signals(signum).name)
 
-        signal.signal(signal.SIGINT, handler)
-        signal.signal(signal.SIGTERM, handler)
+        for signum in STOP_SIGNALS:
+            signal.signal(signum, handler)
         return self
 
 
@@ -65,6 +86,7 @@ def start(argv: Sequence[str] | None, prog: str = "node") -> tuple[list[str], li
     arguments rcl cannot parse (bad ``-p`` quoting, a ``--params-file`` that
     is not valid) end the process with a one-line error naming `prog`, status 2.
     """
+    lifeline.follow_parent(signal.SIGTERM)
     args = list(sys.argv if argv is None else argv)
     failed = None
     with _held_stderr() as held:  # rcl logs a line of its own before raising
@@ -132,12 +154,12 @@ def spin(executor: Executor, stop: StopFlag, step: Callable[[], None] | None = N
 def finish(executor: Executor | None = None) -> None:
     """Tear down the executor and rclpy (safe to call when already shut down).
 
-    From here on SIGINT and SIGTERM are ignored: a late one (the launcher's,
+    From here on the stop signals are ignored: a late one (the launcher's,
     after the terminal's) must not kill the process halfway through its
     clean exit.
     """
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    for signum in STOP_SIGNALS:
+        signal.signal(signum, signal.SIG_IGN)
     if executor is not None:
         executor.shutdown(timeout_sec=1.0)
     if rclpy.ok():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shlex
 import signal
@@ -11,7 +12,13 @@ import sys
 import threading
 import time
 from pathlib import Path
+from types import FrameType
 from typing import IO
+
+from sim_world.ros import lifeline
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+"""The signals that stop a run (as they stop each node, `sim_world.ros.runtime`)."""
 
 SOURCES = Path(__file__).resolve().parents[2]
 """Where this copy of the packages lives (a checkout, or site-packages): children import it."""
@@ -35,16 +42,20 @@ def rerun_isolated(argv: list[str]) -> int:
         else ["unshare", "--user", "--map-root-user", "--net"]
     )
     print(f"[swarm] starting DDS in a private network namespace ({' '.join(unshare)})", flush=True)
-    env = child_environment() | {"SWARM_ISOLATING": "1"}
+    env = lifeline.child_environment(child_environment()) | {"SWARM_ISOLATING": "1"}
     command = [*unshare, "bash", "-c", f"ip link set lo up && exec {inner}"]
-    child = subprocess.Popen(command, env=env)
-    while True:
-        try:
-            return child.wait()
-        except KeyboardInterrupt:
-            # Ctrl-C reached the whole process group: the inner launcher is
-            # stopping its nodes; wait for it to finish cleanly.
-            continue
+    # unshare and bash exec: the child's PID becomes the inner launcher's. In a
+    # process group of its own, a Ctrl-C on the terminal reaches it only as
+    # forwarded here, once per signal (a second one escalates in there too);
+    # it follows this process's death (lifeline) like any node.
+    child = subprocess.Popen(command, env=env, process_group=0)
+
+    def forward(signum: int, _frame: FrameType | None) -> None:
+        child.send_signal(signum)
+
+    for signum in STOP_SIGNALS:
+        signal.signal(signum, forward)
+    return child.wait()
 
 
 def child_environment() -> dict[str, str]:
@@ -82,7 +93,12 @@ def _pump(stream: IO[bytes], log: IO[bytes], echo: bool) -> None:
 
 
 class Group:
-    """The processes of one run, each logging to ``logs/<name>.log``."""
+    """The processes of one run, each logging to ``logs/<name>.log``.
+
+    Each child stops (SIGTERM) when the thread that started it ends with its
+    process, even by SIGKILL (`sim_world.ros.lifeline`): start them from the
+    main thread.
+    """
 
     def __init__(self, logs: Path, env: dict[str, str]) -> None:
         self.logs, self.env = logs, env
@@ -94,7 +110,10 @@ class Group:
         log = (self.logs / f"{name}.log").open("wb")
         log.write(f"$ {shlex.join(argv)}\n".encode())
         proc = subprocess.Popen(
-            argv, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT
+            argv,
+            env=lifeline.child_environment(self.env),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
         )
         thread = threading.Thread(target=_pump, args=(proc.stdout, log, echo), daemon=True)
         thread.start()
@@ -104,21 +123,39 @@ class Group:
         """Wait for process `name` to exit (at most `timeout` s); its exit code."""
         return self.procs[name].wait(timeout=timeout)
 
-    def stop_all(self, grace: float) -> None:
-        """SIGINT every running process; SIGKILL those still running after `grace` s."""
-        for proc in self.procs.values():
-            if proc.poll() is None:
-                proc.send_signal(signal.SIGINT)
+    def stop_all(self, grace: float, last: tuple[str, ...] = ("recorder",)) -> None:
+        """SIGINT every running process, those named in `last` once the others are gone.
+
+        A process still running `grace` s after its SIGINT gets SIGKILL. The
+        recorder goes last so that the bag holds everything the others sent.
+        """
+        first = [name for name in self.procs if name not in last]
+        self._stop([name for name in first if name == "arena"], grace)
+        self._stop(first, grace)
+        self._stop([name for name in last if name in self.procs], grace)
+        for thread in self._threads:
+            thread.join(timeout=1.0)
+
+    def _stop(self, names: list[str], grace: float) -> None:
+        for name in names:
+            if self.procs[name].poll() is None:
+                self.procs[name].send_signal(signal.SIGINT)
         deadline = time.monotonic() + grace
-        for name, proc in self.procs.items():
+        for name in names:
+            proc = self.procs[name]
             try:
                 proc.wait(timeout=max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
                 print(f"[swarm] {name} ignored SIGINT for {grace:g} s: killing it", flush=True)
                 proc.kill()
                 proc.wait()
-        for thread in self._threads:
-            thread.join(timeout=1.0)
+
+    def kill_all(self) -> None:
+        """SIGKILL every process still running (safe in a signal handler)."""
+        for proc in list(self.procs.values()):
+            if proc.returncode is None:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(proc.pid, signal.SIGKILL)
 
     def exit_codes(self) -> dict[str, int | None]:
         """Exit code of every process (None while running)."""

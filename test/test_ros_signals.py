@@ -1,0 +1,159 @@
+"""Signals to the launcher: every process it started stops, the recorder last, nothing is lost.
+
+SIGTERM, SIGINT and SIGHUP stop a run cleanly (a complete bag and summary),
+whether or not the launcher re-ran itself in a network namespace; a second
+signal kills every process; a launcher killed with SIGKILL leaves no orphans
+(its children get SIGTERM from the kernel, `sim_world.ros.lifeline`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shlex
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from swarm_rl.bag.reader import read_run
+from swarm_rl.ros.processes import child_environment
+
+pytestmark = pytest.mark.ros
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _stat(pid: int) -> tuple[int, str, str] | None:
+    """(parent PID, state, start time) of `pid`, None once it is gone."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except (FileNotFoundError, ProcessLookupError):
+        return None
+    fields = text[text.rindex(")") + 2 :].split()
+    return int(fields[1]), fields[0], fields[19]
+
+
+def descendants(root: int) -> dict[int, str]:
+    """Every process below `root`, by PID, with its start time (to tell a reused PID)."""
+    children: dict[int, list[int]] = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit() and (stat := _stat(int(entry))) is not None:
+            children.setdefault(stat[0], []).append(int(entry))
+    found, todo = {}, [root]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            if (stat := _stat(child)) is not None:
+                found[child] = stat[2]
+                todo.append(child)
+    return found
+
+
+def alive(processes: dict[int, str]) -> list[int]:
+    """Those of `processes` still running (a zombie has stopped)."""
+    out = []
+    for pid, started in processes.items():
+        stat = _stat(pid)
+        if stat is not None and stat[2] == started and stat[1] != "Z":
+            out.append(pid)
+    return out
+
+
+def _wait_for(predicate, timeout: float, what: str) -> None:
+    # Polls files and /proc, written by other processes: nothing else to wait on.
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert time.monotonic() < deadline, f"timed out after {timeout} s waiting for {what}"
+        time.sleep(0.1)
+
+
+def _launch(out: Path, namespaced: bool) -> subprocess.Popen:
+    argv = [sys.executable, "-m", "launch_scripts.swarm", "--robots", "2", "--duration",
+            "600", "--out", str(out), "--quiet"]  # fmt: skip
+    if namespaced:
+        # a second interface (an idle bridge, no ports) makes the launcher re-run
+        # itself in a namespace of its own, with unshare
+        script = f"ip link set lo up && ip link add br0 type bridge && exec {shlex.join(argv)}"
+        argv = ["unshare", "--net", "bash", "-c", script]
+    launcher = subprocess.Popen(
+        argv, cwd=ROOT, env=child_environment(), start_new_session=True,
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    )  # fmt: skip
+    arena_log = out / "logs" / "arena.log"
+    try:
+        _wait_for(lambda: arena_log.is_file() and "t = 60 of" in arena_log.read_text(),
+                  120, "the run to be underway")  # fmt: skip
+    except AssertionError:
+        launcher.kill()
+        raise AssertionError(launcher.communicate()[0]) from None
+    return launcher
+
+
+def _skip_unless_namespaces(namespaced: bool) -> None:
+    if namespaced and (os.geteuid() != 0 or subprocess.run(["which", "unshare"]).returncode):
+        pytest.skip("needs root and unshare to make a namespace with a second interface")
+
+
+def _check_complete(out: Path, why: str) -> None:
+    summary = json.loads((out / "arena_summary.json").read_text())
+    assert summary["stopped"] == "SIGINT", summary  # from the launcher
+    assert (out / "summary.json").is_file(), "no summary of the bag"
+    run = read_run(out / "bag", robots=2)
+    assert len(run.command_ticks[0]) >= 600, why
+
+
+@pytest.mark.parametrize("namespaced", [False, True], ids=["direct", "re-run"])
+@pytest.mark.parametrize(
+    "signum", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP], ids=lambda s: s.name
+)
+def test_a_signal_stops_every_process_and_leaves_a_complete_bag(
+    tmp_path: Path, signum: int, namespaced: bool
+) -> None:
+    _skip_unless_namespaces(namespaced)
+    out = tmp_path / "run"
+    launcher = _launch(out, namespaced)
+    started = descendants(launcher.pid)
+    assert len(started) >= 4, started  # recorder, two controllers, arena
+    launcher.send_signal(signum)
+    output = launcher.communicate(timeout=60)[0]
+    assert launcher.returncode == 128 + signum, output
+    assert alive(started) == [], output
+    _check_complete(out, output)
+    assert "Traceback" not in output, output
+
+
+@pytest.mark.parametrize("namespaced", [False, True], ids=["direct", "re-run"])
+def test_a_launcher_killed_with_sigkill_leaves_no_orphans(
+    tmp_path: Path, namespaced: bool
+) -> None:
+    _skip_unless_namespaces(namespaced)
+    out = tmp_path / "run"
+    launcher = _launch(out, namespaced)
+    started = descendants(launcher.pid)
+    launcher.kill()
+    launcher.communicate(timeout=10)
+    # each child stopped on SIGTERM from the kernel; STOP_DEADLINE (20 s) bounds it
+    _wait_for(lambda: not alive(started), 30, f"the orphans {alive(started)} to stop")
+    assert (out / "bag" / "metadata.yaml").is_file(), "the recorder did not close its bag"
+
+
+def test_a_second_signal_kills_what_does_not_stop(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    launcher = _launch(out, namespaced=False)
+    started = descendants(launcher.pid)
+    frozen = next(
+        pid for pid in started if "controller" in Path(f"/proc/{pid}/cmdline").read_text()
+    )
+    os.kill(frozen, signal.SIGSTOP)  # cannot act on SIGINT: the launcher would wait 10 s
+    launcher.send_signal(signal.SIGTERM)
+    with pytest.raises(subprocess.TimeoutExpired):
+        launcher.wait(timeout=2)
+    again = time.monotonic()
+    launcher.send_signal(signal.SIGTERM)
+    output = launcher.communicate(timeout=30)[0]
+    assert time.monotonic() - again < 5, output
+    assert launcher.returncode == 128 + signal.SIGTERM, output
+    assert "SIGTERM again: killing every process" in output
+    assert alive(started) == [], output
