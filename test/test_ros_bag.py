@@ -178,3 +178,32 @@ def test_vote_counts_keep_only_the_learners_that_saw_a_robot() -> None:
     expected = np.zeros((8, 8), dtype=np.int64)
     expected[0, 0] = expected[0, 5] = expected[5, 6] = 1
     np.testing.assert_array_equal(counts, expected)
+
+
+def test_offered_qos_is_recorded_for_topics_seen_before_their_publisher(tmp_path: Path) -> None:
+    # The controller subscribes to /clock and its observations before the arena
+    # publishes them: those topics are in the graph with no publisher, and a
+    # recorder subscribing then had no offered QoS to write into metadata.yaml.
+    group = Group(tmp_path, child_environment())
+    exe = executable
+    try:
+        group.start("recorder", [sys.executable, exe("swarm_rl", "recorder"), "--out",
+                                 str(tmp_path / "bag"), "--robots", "1"])  # fmt: skip
+        group.start("c0", [sys.executable, exe("swarm_rl", "controller"), "--robot-id", "0"])
+        log = tmp_path / "recorder.log"
+        deadline = time.monotonic() + 60
+        while "recording /robot_0/command" not in log.read_text():  # the controller is seen
+            assert time.monotonic() < deadline, log.read_text()
+            time.sleep(0.05)
+        # let the recorder look at the graph (every 0.1 s) while only the controller is there
+        time.sleep(1.0)
+        arena = [exe("sim_world", "arena"), "--robots", "1", "--duration", "2"]
+        group.start("arena", [sys.executable, *arena, "--ros-args", "-p", "arena.recorders:=1"])
+        assert group.wait("arena", timeout=120) == 0, (tmp_path / "arena.log").read_text()
+    finally:
+        group.stop_all(10.0)
+    info = yaml.safe_load((tmp_path / "bag" / "metadata.yaml").read_text())
+    topics = info["rosbag2_bagfile_information"]["topics_with_message_count"]
+    empty = [t["topic_metadata"]["name"] for t in topics if not t["topic_metadata"][
+        "offered_qos_profiles"]]  # fmt: skip
+    assert len(topics) == 7 and empty == [], empty

@@ -61,6 +61,15 @@ def alive(processes: dict[int, str]) -> list[int]:
     return out
 
 
+@pytest.fixture
+def cleanup():
+    """A dict to put started processes in; any still running at the end is killed."""
+    started: dict[int, str] = {}
+    yield started
+    for pid in alive(started):  # a failed test must not leave a swarm behind
+        os.kill(pid, signal.SIGKILL)
+
+
 def _wait_for(predicate, timeout: float, what: str) -> None:
     # Polls files and /proc, written by other processes: nothing else to wait on.
     deadline = time.monotonic() + timeout
@@ -109,12 +118,13 @@ def _check_complete(out: Path, why: str) -> None:
     "signum", [signal.SIGTERM, signal.SIGINT, signal.SIGHUP], ids=lambda s: s.name
 )
 def test_a_signal_stops_every_process_and_leaves_a_complete_bag(
-    tmp_path: Path, signum: int, namespaced: bool
+    tmp_path: Path, signum: int, namespaced: bool, cleanup: dict[int, str]
 ) -> None:
     _skip_unless_namespaces(namespaced)
     out = tmp_path / "run"
     launcher = _launch(out, namespaced)
     started = descendants(launcher.pid)
+    cleanup.update(started)
     assert len(started) >= 4, started  # recorder, two controllers, arena
     launcher.send_signal(signum)
     output = launcher.communicate(timeout=60)[0]
@@ -126,12 +136,13 @@ def test_a_signal_stops_every_process_and_leaves_a_complete_bag(
 
 @pytest.mark.parametrize("namespaced", [False, True], ids=["direct", "re-run"])
 def test_a_launcher_killed_with_sigkill_leaves_no_orphans(
-    tmp_path: Path, namespaced: bool
+    tmp_path: Path, namespaced: bool, cleanup: dict[int, str]
 ) -> None:
     _skip_unless_namespaces(namespaced)
     out = tmp_path / "run"
     launcher = _launch(out, namespaced)
     started = descendants(launcher.pid)
+    cleanup.update(started)
     launcher.kill()
     launcher.communicate(timeout=10)
     # each child stopped on SIGTERM from the kernel; STOP_DEADLINE (20 s) bounds it
@@ -139,10 +150,11 @@ def test_a_launcher_killed_with_sigkill_leaves_no_orphans(
     assert (out / "bag" / "metadata.yaml").is_file(), "the recorder did not close its bag"
 
 
-def test_a_second_signal_kills_what_does_not_stop(tmp_path: Path) -> None:
+def test_a_second_signal_kills_what_does_not_stop(tmp_path: Path, cleanup: dict[int, str]) -> None:
     out = tmp_path / "run"
     launcher = _launch(out, namespaced=False)
     started = descendants(launcher.pid)
+    cleanup.update(started)
     frozen = next(
         pid for pid in started if "controller" in Path(f"/proc/{pid}/cmdline").read_text()
     )

@@ -68,6 +68,11 @@ class Recorder(Node):
         for name, types in self.get_topic_names_and_types():
             if name in self.connections or name in EXCLUDED or len(types) != 1:
                 continue
+            if not self.get_publishers_info_by_topic(name):
+                # Seen through a subscriber only (a controller's /clock or its
+                # observations before the arena runs): nothing to record yet, and
+                # no offered QoS to adapt to and write into metadata.yaml.
+                continue
             if name == topics.EVENTS and not self._others_matched():
                 continue
             self._subscribe(name, types[0])
@@ -97,7 +102,7 @@ class Recorder(Node):
             name,
             msgtype,
             typestore=self.types.store,
-            offered_qos_profiles=[bag_qos(p) for p in offered[:1]],
+            offered_qos_profiles=[bag_qos(p) for p in offered],
         )
         self.create_subscription(
             message_class(msgtype),
