@@ -7,7 +7,12 @@ Starts the recorder, the controllers (one process per robot by default;
 process) and the arena, each as ``ros2 run`` would (the executables found
 through the ament index); waits until the arena has simulated ``--duration``
 seconds; stops the others with SIGINT (SIGKILL after a grace period, as a
-hung rclpy process may ignore signals) and prints the bag's summary.
+hung rclpy process may ignore signals), the recorder last, and prints the
+bag's summary.
+
+SIGINT, SIGTERM or SIGHUP to the launcher stop the run the same way (and it
+still writes the summary); a second one kills every process. The processes
+it started stop by themselves when it dies (`sim_world.ros.lifeline`).
 
 Written to ``--out``: ``bag/`` (rosbag2, MCAP), ``arena_summary.json`` (the
 arena's counters), ``summary.json`` (the bag's summary) and ``logs/`` (one
