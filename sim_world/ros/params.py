@@ -1,10 +1,10 @@
 """ROS parameters generated from the configuration tree (`sim_world.configio`).
 
-A node calls `declare(node, config, prefix)` once per settings group: every
+A node calls `configure(node, config, prefix)` once per settings group: every
 leaf setting becomes one read-only parameter, named by its dotted key (with
 `prefix`), typed from the field, described by the field's docstring, and
 defaulting to the value in `config` (the YAML the node was started with).
-`configure(node, config, prefix)` first takes the values a user gave (with
+`configure` first takes the values a user gave (with
 ``-p key:=value`` or ``--params-file``) under `prefix` and validates them
 with `configio.with_overrides`, exactly as it validates a YAML file: an
 unknown key (a typo such as ``world.pucks.cout``), a value of the wrong type
