@@ -87,8 +87,14 @@ def _check(parser: argparse.ArgumentParser, options: argparse.Namespace) -> None
         check_fits(world, options.robots)
     except PlacementError as error:
         parser.error(f"--robots {options.robots}: {error}")
+    if options.startup_timeout <= 0:
+        parser.error(f"--startup-timeout {options.startup_timeout}: must be positive (seconds)")
     if options.out.exists() and any(options.out.iterdir()):
         parser.error(f"--out {options.out}: exists and is not empty; choose a new directory")
+    try:
+        options.out.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        parser.error(f"--out {options.out}: cannot create it: {error.strerror}")
 
 
 def groups(robots: int, per_process: int) -> list[list[int]]:
@@ -153,7 +159,9 @@ class Signals:
         self.group = group
         self.received: list[int] = []
         self.stop = threading.Event()
-        """Set by the first signal, or when the arena exits."""
+        """Set by the first signal, when the arena exits, or when another process refuses."""
+        self.refused = ""
+        """The process that exited with status 2 (bad input), if any but the arena did."""
 
     def install(self) -> Signals:
         """Handle the stop signals (before any process is started)."""
@@ -177,15 +185,29 @@ class Signals:
             self.group.kill_all()
 
     def watch(self, name: str) -> None:
-        """Set `stop` when process `name` exits (from a thread of its own)."""
+        """Set `stop` when the arena exits, or `name` refuses its input (status 2)."""
         proc = self.group.procs[name]
-        threading.Thread(target=lambda: (proc.wait(), self.stop.set()), daemon=True).start()
+
+        def wait() -> None:
+            # Any other exit is a fault the run survives (a robot goes absent).
+            if proc.wait() == 2 and name != "arena":
+                self.refused = self.refused or name
+            if name == "arena" or self.refused:
+                self.stop.set()
+
+        threading.Thread(target=wait, daemon=True).start()
+
+
+def _last_line(log: Path) -> str:
+    lines = [line for line in log.read_text(errors="replace").splitlines() if line.strip()]
+    return lines[-1] if lines else "(empty log)"
 
 
 def run(options: argparse.Namespace) -> int:
     """Start every process, wait for the arena (or a signal), stop the rest; the exit code.
 
-    That is the arena's exit code, or 128 + the signal's number after a signal.
+    That is the arena's exit code, 128 + the signal's number after a signal,
+    or 2 when a process refused its input (exited with status 2).
     """
     options.out.mkdir(parents=True, exist_ok=True)
     logs = options.out / "logs"
@@ -195,12 +217,11 @@ def run(options: argparse.Namespace) -> int:
     started = time.monotonic()
     try:
         for name, argv in commands(options).items():
-            if signals.received:
+            if signals.stop.is_set():
                 break
             group.start(name, argv, echo=name == "arena" and not options.quiet)
-        else:
-            signals.watch("arena")
-            signals.stop.wait()
+            signals.watch(name)
+        signals.stop.wait()
     finally:
         group.stop_all(GRACE)
     print(f"[swarm] all processes stopped after {time.monotonic() - started:.1f} s wall time")
@@ -209,6 +230,9 @@ def run(options: argparse.Namespace) -> int:
             print(f"[swarm] {name} exited with {rc} (log: {logs / (name + '.log')})")
     if signals.received:
         return 128 + signals.received[0]
+    if signals.refused:
+        print(f"[swarm] {signals.refused}: {_last_line(logs / (signals.refused + '.log'))}")
+        return 2
     return group.exit_codes()["arena"]
 
 

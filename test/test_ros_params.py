@@ -109,7 +109,11 @@ CASES = [
     (ARENA, ["--ros-args", "-p", 'world.arena.bases:="[{centre: [0.3"'],
      "world.arena.bases: not valid YAML"),
     (CONTROLLER, ["--ros-args", "-p", "robot_id:=abc"], "robot_id: expected int, got 'abc'"),
+    (RECORDER, ["--out", "/proc/none/bag"], "--out /proc/none/bag: cannot create the bag"),
+    (RECORDER, ["--out", "OUT", "--robots", "-3"], "--robots -3: must be 0"),
     (None, ["--robots", "5000", "--out", "OUT"], "--robots 5000: 5000 robots"),
+    (None, ["--out", "/proc/none/run"], "--out /proc/none/run: cannot create it"),
+    (None, ["--startup-timeout", "-1", "--out", "OUT"], "--startup-timeout -1.0: must be"),
     (None, ["--arena", "nosuch", "--out", "OUT"], "--arena nosuch: "),
 ]  # fmt: skip
 
@@ -132,3 +136,17 @@ def test_bad_input_is_a_one_line_error_with_status_2(
     errors = [line for line in output.splitlines() if line.strip() and " INFO: " not in line]
     errors = [line for line in errors if not line.startswith(("usage:", " "))]
     assert len(errors) == 1 and message in errors[0], output
+
+
+def test_the_launcher_stops_at_once_when_a_node_refuses_its_input(tmp_path: Path) -> None:
+    # the controller cannot load its learner state: status 2 at start-up; the
+    # arena would otherwise wait arena.startup_timeout (120 s) for it
+    out = tmp_path / "run"
+    argv = ["--robots", "2", "--out", str(out), "--policy-in", str(tmp_path / "no_{robot}.npz")]
+    done = subprocess.run(
+        [sys.executable, "-m", "launch_scripts.swarm", *argv], env=child_environment(),
+        cwd=ROOT, capture_output=True, text=True, timeout=60, check=False,
+    )  # fmt: skip
+    output = done.stdout + done.stderr
+    assert done.returncode == 2 and "Traceback" not in output, output
+    assert "not a readable learner state file" in output.splitlines()[-1], output

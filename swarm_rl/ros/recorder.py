@@ -129,9 +129,14 @@ def main(args: list[str] | None = None) -> None:
     options = parser.parse_args(own)
     if options.out.exists():
         parser.error(f"--out {options.out}: already exists; rosbag2 bags are never overwritten")
+    if options.robots < 0:
+        parser.error(f"--robots {options.robots}: must be 0 (unknown) or more")
     stop = runtime.StopFlag().install()
     writer = Writer(options.out, version=9, storage_plugin=StoragePlugin.MCAP)
-    writer.open()
+    try:
+        writer.open()
+    except OSError as error:
+        parser.exit(2, f"recorder: --out {options.out}: cannot create the bag: {error.strerror}\n")
     node = Recorder(writer, options.robots)
     executor = runtime.make_executor()
     executor.add_node(node)
