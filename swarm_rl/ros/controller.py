@@ -78,10 +78,7 @@ class ControllerNode(Node):
         self.config = params.configure(self, config, "robot.")
         self.settings = params.configure(self, settings, "controller.")
         world = load_world_config(world_file or None, arena)
-        try:  # an id that cannot exist in this arena is a typo
-            check_fits(world, self.robot + 1)
-        except PlacementError as error:
-            raise ConfigError(f"controller: robot_id {self.robot}: {error}") from None
+        _check_id(world, self.robot)
         self.dt = world.dt
         self.geometry = ArenaGeometry.from_arena(world.arena)
         self.shared: SharedBrain | None = None
@@ -174,6 +171,14 @@ class ControllerNode(Node):
         temporary = target.with_name(target.name + ".partial.npz")
         self.brain.save(str(temporary))
         os.replace(temporary, target)
+
+
+def _check_id(world: Any, robot: int) -> None:
+    """ConfigError if robot `robot` cannot exist in `world`'s arena (a typo, surely)."""
+    try:
+        check_fits(world, robot + 1)
+    except PlacementError as error:
+        raise ConfigError(f"controller: robot_id {robot}: {error}") from None
 
 
 def parse_ids(text: str) -> list[int]:
