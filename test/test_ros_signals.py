@@ -169,3 +169,31 @@ def test_a_second_signal_kills_what_does_not_stop(tmp_path: Path, cleanup: dict[
     assert launcher.returncode == 128 + signal.SIGTERM, output
     assert "SIGTERM again: killing every process" in output
     assert alive(started) == [], output
+
+
+def test_a_child_whose_parent_is_already_gone_stops_at_once() -> None:
+    # the launcher died before the child could ask for the parent-death signal
+    env = child_environment() | {"SWARM_PARENT_PID": "1"}  # not its parent
+    script = (
+        "from sim_world.ros import lifeline; import time; lifeline.follow_parent(); time.sleep(60)"
+    )
+    done = subprocess.run([sys.executable, "-c", script], env=env, timeout=30, check=False)
+    assert done.returncode == -signal.SIGTERM
+
+
+def test_a_node_that_cannot_stop_gives_up_after_the_stop_deadline() -> None:
+    script = (
+        "import os, signal, time\n"
+        "from sim_world.ros import runtime\n"
+        "runtime.STOP_DEADLINE = 1.0\n"
+        "runtime.StopFlag().install()\n"
+        "os.kill(os.getpid(), signal.SIGTERM)\n"
+        "time.sleep(60)  # hung: never looks at the flag\n"
+    )
+    started = time.monotonic()
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=child_environment(), capture_output=True,
+        text=True, timeout=30, check=False,
+    )  # fmt: skip
+    assert done.returncode == 1 and time.monotonic() - started < 20, done.stderr
+    assert "not stopped 1 s after SIGTERM: exiting" in done.stderr
