@@ -68,6 +68,11 @@ class Recorder(Node):
         for name, types in self.get_topic_names_and_types():
             if name in self.connections or name in EXCLUDED or len(types) != 1:
                 continue
+            if not self.get_publishers_info_by_topic(name):
+                # Seen through a subscriber only (a controller's /clock or its
+                # observations before the arena runs): nothing to record yet, and
+                # no offered QoS to adapt to and write into metadata.yaml.
+                continue
             if name == topics.EVENTS and not self._others_matched():
                 continue
             self._subscribe(name, types[0])
@@ -97,7 +102,7 @@ class Recorder(Node):
             name,
             msgtype,
             typestore=self.types.store,
-            offered_qos_profiles=[bag_qos(p) for p in offered[:1]],
+            offered_qos_profiles=[bag_qos(p) for p in offered],
         )
         self.create_subscription(
             message_class(msgtype),
@@ -117,16 +122,21 @@ class Recorder(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``ros2 run swarm_rl recorder --out BAG_DIR [--robots N]``."""
-    own, _ = runtime.start(args)
+    own, _ = runtime.start(args, "recorder")
     parser = runtime.parser("recorder", "Record every topic of the run into a rosbag2 bag (MCAP).")
     parser.add_argument("--out", required=True, type=Path, help="bag directory (must not exist)")
     parser.add_argument("--robots", type=int, default=0, help="robots in the run (0: unknown)")
     options = parser.parse_args(own)
     if options.out.exists():
         parser.error(f"--out {options.out}: already exists; rosbag2 bags are never overwritten")
+    if options.robots < 0:
+        parser.error(f"--robots {options.robots}: must be 0 (unknown) or more")
     stop = runtime.StopFlag().install()
     writer = Writer(options.out, version=9, storage_plugin=StoragePlugin.MCAP)
-    writer.open()
+    try:
+        writer.open()
+    except OSError as error:
+        parser.exit(2, f"recorder: --out {options.out}: cannot create the bag: {error.strerror}\n")
     node = Recorder(writer, options.robots)
     executor = runtime.make_executor()
     executor.add_node(node)
