@@ -171,3 +171,16 @@ def test_a_probe_gets_its_learned_minus_fresh_table(experiment, tmp_path: Path) 
     )
     section = text[text.index("### Learned minus fresh tables (12 h of learning, `long`)") :]
     assert "| Modular (Δ reward, vectorial actions) | arena1 | +4.7 [+1.8, +7.5]" in section
+
+
+def test_each_readings_effect_against_its_base(experiment, tmp_path: Path) -> None:
+    two = with_overrides(experiment, READINGS)
+
+    def louder(run: RunSpec) -> float:  # the heading reading delivers 50 % more
+        return paper_like(run) * (1.5 if dict(run.robot).get("council.sigma") else 1.0)
+
+    text = render_report(two, make_rows(two, louder), tmp_path / "img", tmp_path / "r.md", "c")
+    section = text[text.index("## What each reading changes") :]
+    row = next(line for line in section.splitlines() if line.startswith("| heading vote |"))
+    assert "| +50 % (up 27, down 0 of 27) |" in row  # modular (delta), 3 arenas x 9 counts
+    assert "(not this method)" in row  # random, dynamic window: not under this reading

@@ -28,6 +28,7 @@ from swarm_rl.experiments.plots import suffix
 from swarm_rl.experiments.schema import Experiment, Reading
 from swarm_rl.experiments.sections import (
     claims_by_reading,
+    effects_section,
     fresh_section,
     matrix_section,
     stages_section,
@@ -296,6 +297,7 @@ def render_report(
     ]
     parts += _what_was_run(experiment, rows, command)
     parts += matrix_section(chosen, results)
+    parts += effects_section(experiment, rows, chosen)
     for index, reading in enumerate(chosen):
         full = index == 0
         parts += _claims(reading, results[reading.name], full)

@@ -6,7 +6,10 @@
   over seeds of (pucks with learned tables - pucks with fresh tables), the
   two arms of one seed paired (same world and robot state), with a 95 %
   paired t confidence interval;
-- the stage statistics per method: C, P, C/(C+P) and the reward per stage.
+- the stage statistics per method: C, P, C/(C+P) and the reward per stage;
+- each reading's effect against its base: per line, the mean change of the
+  pucks over the points, and at how many points a two-sided Welch test
+  (Holm-corrected over the line's points) finds it up or down.
 """
 
 from __future__ import annotations
@@ -16,10 +19,16 @@ import math
 from swarm_rl.experiments.analysis import all_lines, label_of, line_points, line_rows
 from swarm_rl.experiments.claims import ClaimResult, check_claims
 from swarm_rl.experiments.schema import Experiment, Reading
-from swarm_rl.experiments.stats import paired_interval
+from swarm_rl.experiments.stats import ALPHA, greater, holm, paired_interval
 from swarm_rl.experiments.verdicts import table
 
-__all__ = ["claims_by_reading", "fresh_section", "matrix_section", "stages_section"]
+__all__ = [
+    "claims_by_reading",
+    "effects_section",
+    "fresh_section",
+    "matrix_section",
+    "stages_section",
+]
 
 STAGE_COLUMNS = (
     ("mean_c_s", "C per stage, s", "{:.2f}"),
@@ -157,3 +166,56 @@ def stages_section(experiment: Experiment, rows: dict, reading: Reading) -> list
             header = ["method", "quantity"] + [f"{n} robots" for n in counts]
             out += [f"*{arena}*", "", table(header, body), ""]
     return out
+
+
+def _effect_cell(experiment, line, rows, reading: Reading, reference: Reading) -> str:
+    """Mean % change of the line's pucks under `reading` against `reference`, and the
+    points a two-sided Welch test (Holm over the line's points) finds up or down."""
+    changes, pvalues, signs = [], [], []
+    for arena in experiment.sweep.arenas:
+        for n in experiment.sweep.robots:
+            a = [r["pucks"] for r in line_rows(experiment, line, arena, n, rows, reading)]
+            b = [r["pucks"] for r in line_rows(experiment, line, arena, n, rows, reference)]
+            if not a or not b or sum(b) == 0:
+                continue
+            changes.append(100.0 * (sum(a) / len(a)) / (sum(b) / len(b)) - 100.0)
+            up, down = greater(a, b), greater(b, a)
+            pvalues.append(min(1.0, 2.0 * min(up, down)))
+            signs.append(1 if up < down else -1)
+    if not changes:
+        return "–"
+    adjusted = holm(pvalues)
+    ups = sum(p < ALPHA and s > 0 for p, s in zip(adjusted, signs, strict=True))
+    downs = sum(p < ALPHA and s < 0 for p, s in zip(adjusted, signs, strict=True))
+    mean = sum(changes) / len(changes)
+    return f"{mean:+.0f} % (up {ups}, down {downs} of {len(changes)})"
+
+
+def effects_section(experiment: Experiment, rows: dict, readings: list[Reading]) -> list[str]:
+    """Each reading against its base (or the first reading): the pucks, line by line."""
+    lines = [line for line in all_lines(experiment) if line.comparison != "council_sigma"]
+    header = ["reading", "against"] + [label_of(line, True) for line in lines]
+    body = []
+    for reading in readings[1:]:
+        reference = experiment.reading(reading.base) if reading.base else readings[0]
+        cells = [
+            _effect_cell(experiment, line, rows, reading, reference)
+            if reading.applies(line.method)
+            else "(not this method)"
+            for line in lines
+        ]
+        body.append([reading.title, reference.title, *cells])
+    if not body:
+        return []
+    return [
+        "## What each reading changes",
+        "",
+        "Pucks delivered in the evaluation under each reading against the reading it "
+        "changes (its base; the first reading for those without one): per line, the mean "
+        "over the points (arena x robot count) of the change in the mean over seeds, and "
+        f"at how many points a two-sided Welch t-test, Holm-corrected over the line's "
+        f"points at alpha = {ALPHA:g}, finds it up or down.",
+        "",
+        table(header, body),
+        "",
+    ]
