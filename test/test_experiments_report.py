@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from sim_world.configio import with_overrides
+from sim_world.configio import ConfigError, with_overrides
 from swarm_rl.experiments.analysis import index_rows
 from swarm_rl.experiments.claims import check_claims
 from swarm_rl.experiments.plots import plot_all
@@ -184,3 +184,21 @@ def test_each_readings_effect_against_its_base(experiment, tmp_path: Path) -> No
     row = next(line for line in section.splitlines() if line.startswith("| heading vote |"))
     assert "| +50 % (up 27, down 0 of 27) |" in row  # modular (delta), 3 arenas x 9 counts
     assert "(not this method)" in row  # random, dynamic window: not under this reading
+
+
+def test_measured_causes_stand_beside_their_claims(experiment, tmp_path: Path) -> None:
+    from swarm_rl.experiments.report import load_notes
+
+    notes_file = tmp_path / "notes.yaml"
+    notes_file.write_text("3: >-\n  the council's\n  bound\n")
+    notes = load_notes(notes_file)
+    assert notes == {3: "the council's bound"}
+    text = render_report(
+        experiment, make_rows(experiment), tmp_path / "i", tmp_path / "r.md", "c", notes=notes
+    )
+    claim3 = text[text.index("### Claim 3:") : text.index("### Claim 4:")]
+    assert "Measured cause: the council's bound" in claim3
+    assert "- Claim 3: the council's bound" in text
+    notes_file.write_text("9: no such claim\n")
+    with pytest.raises(ConfigError, match=r"claim numbers 1\.\.7"):
+        load_notes(notes_file)

@@ -142,9 +142,15 @@ def _report(argv: list[str]) -> int:
         "--reading", action="append", default=None, metavar="NAME",
         help="report only this reading (repeatable; default: every reading, the first in full)",
     )  # fmt: skip
+    parser.add_argument(
+        "--notes", default=None, metavar="YAML", help="the measured cause of claims that "
+        "disagree: a YAML file mapping a claim's number to markdown, shown beside the claim",
+    )  # fmt: skip
     args = parser.parse_args(argv)
     from swarm_rl.experiments.analysis import index_rows
-    from swarm_rl.experiments.report import render_report
+    from swarm_rl.experiments.report import load_notes, render_report
+
+    notes = load_notes(args.notes) if args.notes else {}
 
     experiment = _stored(args.results)
     rows = index_rows(ResultStore(args.results).rows())
@@ -154,7 +160,9 @@ def _report(argv: list[str]) -> int:
         f"python -m swarm_rl.experiments run {shlex.quote(args.results)}/experiment.json"
     )
     probes = [(_stored(d), index_rows(ResultStore(d).rows())) for d in args.probe]
-    text = render_report(experiment, rows, figures, output, command, probes, args.reading)
+    text = render_report(
+        experiment, rows, figures, output, command, probes, args.reading, notes=notes
+    )
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(text)
     print(f"report: {output} ({len(rows)} runs)")

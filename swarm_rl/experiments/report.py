@@ -14,6 +14,9 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
+import yaml
+
+from sim_world.configio import ConfigError
 from swarm_rl.experiments.analysis import (
     all_lines,
     convergence_hours,
@@ -35,7 +38,7 @@ from swarm_rl.experiments.sections import (
 )
 from swarm_rl.experiments.sweep import expand, lines_of
 
-__all__ = ["render_report"]
+__all__ = ["load_notes", "render_report"]
 
 
 def _table(header: list[str], body: list[list[str]]) -> str:
@@ -101,7 +104,30 @@ def _versions(done, rows: dict) -> str:
     return ", ".join(f"`{v}`" for v in found) if found else "none"
 
 
-def _claims(reading: Reading, results: list[ClaimResult], full: bool) -> list[str]:
+def load_notes(path: str | os.PathLike[str]) -> dict[int, str]:
+    """Claim number -> markdown text (the measured cause of a disagreement), from YAML."""
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as error:
+        raise ConfigError(f"{path}: cannot read the claim notes: {error}") from None
+    if not isinstance(data, dict) or not all(
+        isinstance(k, int) and 1 <= k <= 7 and isinstance(v, str) for k, v in data.items()
+    ):
+        raise ConfigError(f"{path}: claim notes must map claim numbers 1..7 to text")
+    return {int(k): " ".join(v.split()) for k, v in data.items()}
+
+
+def _notes(results: list[ClaimResult], notes: dict[int, str]) -> list[str]:
+    if not notes:
+        return []
+    out = ["Measured causes, for the claims that disagree (written from these results):", ""]
+    out += [f"- Claim {r.number}: {notes[r.number]}" for r in results if r.number in notes]
+    return [*out, ""]
+
+
+def _claims(
+    reading: Reading, results: list[ClaimResult], full: bool, notes: dict[int, str]
+) -> list[str]:
     out = [
         f"## The seven claims: {reading.title}",
         "",
@@ -127,12 +153,14 @@ def _claims(reading: Reading, results: list[ClaimResult], full: bool) -> list[st
     ]
     if not full:
         return out
+    out += _notes(results, notes)
     for result in results:
         out += [
             f"### Claim {result.number}: {result.claim}",
             "",
             f"Rule: {result.rule} Verdict: **{result.verdict}** ({result.summary}).",
             "",
+            *([f"Measured cause: {notes[result.number]}", ""] if result.number in notes else []),
             result.table,
             "",
         ]
@@ -276,6 +304,7 @@ def render_report(
     command: str,
     probes: Sequence[tuple[Experiment, dict]] = (),
     readings: Sequence[str] | None = None,
+    notes: dict[int, str] | None = None,
 ) -> str:
     """The report's markdown; figure links are relative to `report_path`'s directory.
 
@@ -300,7 +329,7 @@ def render_report(
     parts += effects_section(experiment, rows, chosen)
     for index, reading in enumerate(chosen):
         full = index == 0
-        parts += _claims(reading, results[reading.name], full)
+        parts += _claims(reading, results[reading.name], full, notes or {})
         parts += fresh_section(experiment, rows, reading, figures, suffix(experiment, reading))
         parts += stages_section(experiment, rows, reading) if full else []
         if full:
