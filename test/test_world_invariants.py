@@ -43,10 +43,13 @@ def forage_randomly(config, robots, worlds, ticks, seed):
 def tolerances(config):
     """(robot-robot, robot-wall) overlap tolerances, m (module docstring)."""
     step = config.robot.max_linear * config.dt / config.physics.substeps
-    robots = 2 * step + 0.004
+    robots = walls = 2 * step + 0.004
+    walls /= 2
     if config.physics.push:
+        # a pushed robot may be pressed one push depth deeper, into a robot or a wall
         robots += config.physics.push_depth
-    return robots, robots / 2
+        walls += config.physics.push_depth
+    return robots, walls
 
 
 def check_invariants(config, robots, worlds, ticks, seed):
