@@ -48,3 +48,14 @@ def source_env() -> dict[str, str]:
 # Modules under test/support/ (message samples, child-process scripts) are
 # imported by the tests as top-level modules.
 sys.path.insert(0, str(ROOT / "test" / "support"))
+
+
+@pytest.fixture
+def ros_args(request):
+    """rclpy initialised with `--ros-args` and the test's parameters (indirect
+    parametrisation: ``@pytest.mark.parametrize("ros_args", [[...]], indirect=True)``)."""
+    import rclpy
+
+    rclpy.init(args=["node", "--ros-args", *request.param])
+    yield
+    rclpy.shutdown()

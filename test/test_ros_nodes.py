@@ -76,15 +76,6 @@ def test_recorder_refuses_to_overwrite_a_bag(tmp_path: Path) -> None:
     assert done.returncode == 2 and "already exists" in done.stderr
 
 
-@pytest.fixture
-def ros_args(request):
-    import rclpy
-
-    rclpy.init(args=["node", "--ros-args", *request.param])
-    yield
-    rclpy.shutdown()
-
-
 @pytest.mark.parametrize(
     "ros_args",
     [["-p", "world.pucks.count:=3", "-p", "arena.mode:=realtime", "-p", "robots:=2",

@@ -27,15 +27,6 @@ BAD_YAML = "arena: [\n"
 WRONG_TYPE = "arena:\n  ros__parameters:\n    world.dt: fast\n"
 
 
-@pytest.fixture
-def ros_args(request):
-    import rclpy
-
-    rclpy.init(args=["node", "--ros-args", *request.param])
-    yield
-    rclpy.shutdown()
-
-
 @pytest.mark.parametrize(
     "ros_args",
     [["-p", "arena.duration:=60", "-p", "arena.command_timeout:=10", "-p", "world.dt:=1",
