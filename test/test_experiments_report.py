@@ -202,3 +202,14 @@ def test_measured_causes_stand_beside_their_claims(experiment, tmp_path: Path) -
     notes_file.write_text("9: no such claim\n")
     with pytest.raises(ConfigError, match=r"claim numbers 1\.\.7"):
         load_notes(notes_file)
+
+
+def test_links_only_to_figures_that_exist_when_asked(experiment, tmp_path: Path) -> None:
+    rows = make_rows(experiment)
+    (tmp_path / "img").mkdir()
+    (tmp_path / "img" / "paper_methods_arena1.png").write_bytes(b"png")
+    args = (experiment, rows, tmp_path / "img", tmp_path / "r.md", "c")
+    text = render_report(*args, existing_figures_only=True)
+    images = [line for line in text.splitlines() if line.startswith("![")]
+    assert images == ["![methods arena1](img/paper_methods_arena1.png)"]
+    assert len([x for x in render_report(*args).splitlines() if x.startswith("![")]) > 1

@@ -161,8 +161,9 @@ def _report(argv: list[str]) -> int:
     )
     probes = [(_stored(d), index_rows(ResultStore(d).rows())) for d in args.probe]
     text = render_report(
-        experiment, rows, figures, output, command, probes, args.reading, notes=notes
-    )
+        experiment, rows, figures, output, command, probes, args.reading, notes=notes,
+        existing_figures_only=True,
+    )  # fmt: skip
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(text)
     print(f"report: {output} ({len(rows)} runs)")

@@ -305,6 +305,7 @@ def render_report(
     probes: Sequence[tuple[Experiment, dict]] = (),
     readings: Sequence[str] | None = None,
     notes: dict[int, str] | None = None,
+    existing_figures_only: bool = False,
 ) -> str:
     """The report's markdown; figure links are relative to `report_path`'s directory.
 
@@ -346,4 +347,13 @@ def render_report(
                 )
             parts += _memory(experiment, rows, figures)
         parts += _figures(experiment, figures, reading)
+    if existing_figures_only:  # figures made for some readings only: no broken links
+        parts = [p for p in parts if not _missing_figure(p, report_path.parent)]
     return "\n".join(parts).rstrip() + "\n"
+
+
+def _missing_figure(line: str, base: Path) -> bool:
+    """Whether `line` is a markdown image whose file does not exist (relative to `base`)."""
+    if not (line.startswith("![") and line.endswith(")") and "](" in line):
+        return False
+    return not (base / line[line.rindex("](") + 2 : -1]).exists()
