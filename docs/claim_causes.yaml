@@ -41,10 +41,14 @@
   5 seeds), and "arena 3 easier than arena 1" holds only where the paper's
   reason applies: with two bases the crowd splits, and at 28 robots arena 3 is
   ahead (ratio 0.99-1.13). At 4 and 12 robots, where robots rarely meet, arena 3
-  delivers 6-15 % fewer pucks. That deficit is not the distance to a base (a
-  uniform point's nearest base is 0.39 m away in arena 3 against 0.47 m in arena
-  1); its cause is not yet measured (a candidate: arena 3's bases lie 0.15 m from
-  two walls, where the wall rule turns carriers away).
+  delivers 6-15 % fewer pucks. bench/forage_times.py (random method, 3 seeds,
+  20 min) splits a puck's time: in arena 3 the carry home is shorter (2.8 s
+  against 3.7 s at 4 robots, 4.1 against 6.0 s at 12) but the search for the
+  next puck is longer (15.9 against 14.1 s, 20.6 against 17.3 s): a robot
+  leaves a base near a corner, farther from the pucks on average (0.61 m from
+  a base centre to a uniform point, against 0.47 m from arena 1's central base),
+  and search time is most of a puck's time. The wall rule is not it: carriers
+  are turned back by a wall 0.02-0.05 times per puck.
 6: >-
   Modular keeps its performance (omega / delta 0.96-1.07 at the defaults, 8 of
   9 points equivalent), but R-learning does not fall: omega / delta 0.85-1.06 at
