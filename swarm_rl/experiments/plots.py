@@ -98,7 +98,7 @@ def comparison_figure(
         axes.set_title(
             f"{comparison.title or comparison.name}\n{ARENA_NAMES.get(arena, arena)}; "
             f"mean ± SE over {shown} seeds; learning {experiment.protocol.learning_hours:g} h"
-            + _subtitle(reading),
+            + _subtitle(reading).replace("; reading", "\nreading"),
             fontsize=9,
         )
         figure.tight_layout()
