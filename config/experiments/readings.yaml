@@ -20,7 +20,9 @@
 # 5 seeds fit in about half an hour of 2 cores; config/experiments/learning.yaml
 # measures what 0.5 h and 12 h of learning add.
 #   python -m swarm_rl.experiments run config/experiments/readings.yaml --out results/readings
-#   python -m swarm_rl.experiments report results/readings --output docs/readings.md
+#   python -m swarm_rl.experiments plots results/readings --figures docs/img --reading defaults --reading previous --reading def_clear_heading
+#   python -m swarm_rl.experiments report results/readings --figures docs/img --output docs/reproduction.md \
+#       --probe results/learning_half_hour --probe results/learning_12h --notes docs/claim_causes.yaml
 name: readings
 description: >-
   The claims' points (arenas 1-3; 4, 12, 28 robots; 5 seeds; 0.25 h of learning or
