@@ -37,12 +37,16 @@ from sim_world.seeding import world_rng
 
 TARGETS = {(1, 36): 150_000, (20, 36): 350_000}  # robot-steps/s on the 2-core machine
 READINGS = [
-    ("default", {}),
-    ("sensor.model=argos", {"sensor.model": "argos"}),
-    ("physics.push=true", {"physics.push": True}),
-    ("body_scale=2.6165", {"body_scale": 2.6165}),
-    ("all three", {"sensor.model": "argos", "physics.push": True, "body_scale": 2.6165}),
+    (
+        "previous world (sector, no push; the reference)",
+        {"sensor.model": "sector", "physics.push": False},
+    ),
+    ("default (argos, push)", {}),
+    ("sector sensor, push", {"sensor.model": "sector"}),
+    ("argos sensor, no push", {"physics.push": False}),
+    ("default + body_scale=2.6165", {"body_scale": 2.6165}),
 ]
+"""Each world reading against the first (the world before issue 11), side by side."""
 
 
 def run_case(config, robots: int, worlds: int, ticks: int, seed: int) -> tuple[float, float]:
@@ -76,7 +80,9 @@ def main(argv: list[str] | None = None) -> int:
         "--substeps", type=int, help="override physics.substeps (default: the YAML's)"
     )
     parser.add_argument(
-        "--readings", action="store_true", help="default vs each world reading, side by side"
+        "--readings",
+        action="store_true",
+        help="each world reading against the previous world, side by side",
     )
     args = parser.parse_args(argv)
     if min(args.ticks, args.batch_ticks, args.repeats) < 1:
