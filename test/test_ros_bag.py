@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 import yaml
 
+from swarm_rl.experiments.provenance import code_version
 from swarm_rl.ros.processes import Group, child_environment, executable
 
 pytestmark = pytest.mark.ros
@@ -70,6 +71,9 @@ def test_bag_is_mcap_with_metadata_and_every_topic(bag: Path) -> None:
     assert expected <= topics.keys()
     assert topics["/clock"]["message_count"] > 50
     assert topics["/robot_0/observation"]["topic_metadata"]["serialization_format"] == "cdr"
+    # provenance: the code version that made the run (the checkout's commit here)
+    version = info["custom_data"]["swarm_rl.code_version"]
+    assert version.split("+")[0] == code_version().split("+")[0] and len(version) >= 12
 
 
 def test_type_hashes_equal_the_ones_ros_generated(bag: Path) -> None:

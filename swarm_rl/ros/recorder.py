@@ -30,6 +30,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.rosbag2 import StoragePlugin, Writer
 
 from sim_world.ros import runtime, topics
+from swarm_rl.experiments.provenance import code_version
 from swarm_rl.ros.bagtypes import TypeStore, bag_qos, message_class
 
 log = logging.getLogger("recorder")
@@ -137,6 +138,8 @@ def main(args: list[str] | None = None) -> None:
         writer.open()
     except OSError as error:
         parser.exit(2, f"recorder: --out {options.out}: cannot create the bag: {error.strerror}\n")
+    # provenance (issue 12): the code that made the run, in metadata.yaml's custom_data
+    writer.set_custom_data("swarm_rl.code_version", code_version())
     node = Recorder(writer, options.robots)
     executor = runtime.make_executor()
     executor.add_node(node)
