@@ -211,3 +211,17 @@ def test_offered_qos_is_recorded_for_topics_seen_before_their_publisher(tmp_path
     empty = [t["topic_metadata"]["name"] for t in topics if not t["topic_metadata"][
         "offered_qos_profiles"]]  # fmt: skip
     assert len(topics) == 7 and empty == [], empty
+
+
+def test_a_recorders_bag_cut_off_mid_write_is_recovered(bag: Path, tmp_path: Path) -> None:
+    from swarm_rl.bag.reader import read_run
+    from swarm_rl.bag.recover import recover
+
+    (mcap,) = bag.glob("*.mcap")
+    data = mcap.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 7 // 10])  # as a recorder killed mid-write leaves it
+    result = recover(cut, tmp_path / "new")
+    assert not result.complete and result.messages["/clock"] > 10
+    run = read_run(tmp_path / "new")  # this project's own reader opens it again
+    assert run.counts["/clock"] == result.messages["/clock"]

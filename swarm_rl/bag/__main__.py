@@ -6,6 +6,7 @@ RUN_DIR is a run directory written by ``launch_scripts.swarm`` (holding
   summary RUN [--json]          topics, counts, duration, pucks, stages per robot
   plots RUN --out DIR           pucks.png, stages.png, votes.png
   render RUN --out FILE         contact sheet (.png) or animation (.gif)
+  recover BAG --out NEW_BAG     rebuild a readable bag from a truncated MCAP file
 """
 
 from __future__ import annotations
@@ -39,12 +40,32 @@ def _parser() -> argparse.ArgumentParser:
     render.add_argument("--step", type=float, default=1.0, help="GIF: simulated s per frame")
     for sub in (summary, plots, render):
         sub.add_argument("--progress", action="store_true", help="show a progress bar")
+    recover = commands.add_parser("recover", help="rebuild a bag from a truncated MCAP file")
+    recover.add_argument("run", type=Path, help="the damaged bag directory or .mcap file")
+    recover.add_argument("--out", type=Path, required=True, help="the new bag (must not exist)")
     return parser
+
+
+def _recover(options: argparse.Namespace) -> int:
+    from swarm_rl.bag.recover import recover
+
+    try:
+        result = recover(options.run, options.out)
+    except BagError as error:
+        print(f"swarm_rl.bag: {error}", file=sys.stderr)
+        return 2
+    state = "complete" if result.complete else "cut off (no footer)"
+    kept = ", ".join(f"{topic} {n}" for topic, n in sorted(result.messages.items()))
+    print(f"{result.out}: {sum(result.messages.values())} messages kept from a {state} file")
+    print(f"  {kept or 'no messages'}")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for a bag that cannot be read)."""
     options = _parser().parse_args(argv)
+    if options.command == "recover":
+        return _recover(options)
     try:
         run = read_run(options.run, progress=options.progress)
     except BagError as error:

@@ -1,0 +1,124 @@
+"""`python -m swarm_rl.bag recover`: a readable bag from a truncated MCAP file.
+
+The bags are written by rosbags, cut off as a recorder killed mid-write leaves
+them, recovered, and read back by the mcap library (which wrote neither).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from mcap.reader import make_reader
+from mcap_ros2.reader import read_ros2_messages
+from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.typesys import Stores, get_typestore
+
+from swarm_rl.bag.reader import BagError
+from swarm_rl.bag.recover import recover
+
+STORE = get_typestore(Stores.ROS2_KILTED)
+MESSAGES = 4000
+
+
+def write_bag(path: Path) -> list[tuple[str, int, bytes]]:
+    """A two-topic bag of MESSAGES messages; returns (topic, log time, CDR) in order."""
+    string, twist = STORE.types["std_msgs/msg/String"], STORE.types["geometry_msgs/msg/Twist"]
+    vector = STORE.types["geometry_msgs/msg/Vector3"]
+    writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
+    writer.open()
+    chatter = writer.add_connection("/chatter", "std_msgs/msg/String", typestore=STORE)
+    command = writer.add_connection("/cmd_vel", "geometry_msgs/msg/Twist", typestore=STORE)
+    written = []
+    for i in range(MESSAGES):
+        if i % 3:
+            msg, kind, conn = string(data=f"message {i} " * 10), "std_msgs/msg/String", chatter
+        else:
+            v = vector(x=float(i), y=0.0, z=0.0)
+            msg, kind, conn = twist(linear=v, angular=v), "geometry_msgs/msg/Twist", command
+        data = bytes(STORE.serialize_cdr(msg, kind))
+        writer.write(conn, 1000 * i, data)
+        written.append((conn.topic, 1000 * i, data))
+    writer.close()
+    return written
+
+
+def read_back(bag: Path) -> list[tuple[str, int, bytes]]:
+    """Every message of `bag` through the mcap library's indexed reader (which needs the
+    summary and index), each also decoded by mcap_ros2 from the stored definitions."""
+    (path,) = bag.glob("*.mcap")
+    with open(path, "rb") as handle:
+        reader = make_reader(handle)
+        out = [(c.topic, m.log_time, bytes(m.data)) for _, c, m in reader.iter_messages()]
+    decoded = sum(1 for m in read_ros2_messages(str(path)) if m.ros_msg is not None)
+    assert decoded == len(out)
+    return out
+
+
+@pytest.fixture
+def original(tmp_path: Path) -> tuple[Path, list]:
+    return tmp_path / "bag", write_bag(tmp_path / "bag")
+
+
+def test_a_cut_off_bag_keeps_every_complete_message_in_order(original, tmp_path: Path) -> None:
+    bag, written = original
+    (mcap,) = bag.glob("*.mcap")
+    data = mcap.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: len(data) * 3 // 5])  # inside a chunk, no summary, no footer
+    before = hashlib.sha256(cut.read_bytes()).hexdigest()
+    result = recover(cut, tmp_path / "new")
+    assert not result.complete
+    kept = read_back(tmp_path / "new")
+    # a prefix of what was written, bytes and times equal: every message whose bytes
+    # lie wholly before the cut (found in the file, in order: each is unique)
+    assert kept == written[: len(kept)]
+    ends, start = [], 0
+    for _, _, payload in written:
+        start = data.index(payload, start)
+        ends.append(start + len(payload))
+    whole = sum(end <= len(data) * 3 // 5 for end in ends)
+    assert len(kept) == whole and 0 < whole < MESSAGES
+    assert result.messages == {
+        "/chatter": sum(t == "/chatter" for t, _, _ in kept),
+        "/cmd_vel": sum(t == "/cmd_vel" for t, _, _ in kept),
+    }
+    info = yaml.safe_load((tmp_path / "new" / "metadata.yaml").read_text())
+    meta = info["rosbag2_bagfile_information"]
+    assert meta["message_count"] == len(kept)
+    assert meta["custom_data"]["swarm_rl.recovered_from"] == str(cut)
+    assert hashlib.sha256(cut.read_bytes()).hexdigest() == before  # only read
+
+
+def test_a_whole_bag_is_copied_whole(original, tmp_path: Path) -> None:
+    bag, written = original
+    result = recover(bag, tmp_path / "copy")
+    assert result.complete and read_back(tmp_path / "copy") == written
+
+
+def test_bad_input_is_one_line_and_loses_nothing(original, tmp_path: Path, source_env) -> None:
+    bag, _ = original
+    (tmp_path / "taken").mkdir()
+    with pytest.raises(BagError, match="already exists"):
+        recover(bag, tmp_path / "taken")
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"not a bag at all")
+    with pytest.raises(BagError, match="not an MCAP file"):
+        recover(junk, tmp_path / "out")
+    command = [sys.executable, "-m", "swarm_rl.bag", "recover", str(junk), "--out", "x"]
+    done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, env=source_env)
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "x").exists()
+
+
+def test_the_command_line_reports_what_it_kept(original, tmp_path: Path, source_env) -> None:
+    bag, _ = original
+    command = [sys.executable, "-m", "swarm_rl.bag", "recover", str(bag), "--out", "new"]
+    done = subprocess.run(
+        command, capture_output=True, text=True, cwd=tmp_path, env=source_env, check=True
+    )
+    assert f"{MESSAGES} messages kept from a complete file" in done.stdout
