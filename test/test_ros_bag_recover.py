@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import yaml
 from mcap.reader import make_reader
-from mcap_ros2.reader import read_ros2_messages
+from mcap_ros2.decoder import DecoderFactory
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
@@ -52,9 +52,9 @@ def read_back(bag: Path) -> list[tuple[str, int, bytes]]:
     summary and index), each also decoded by mcap_ros2 from the stored definitions."""
     (path,) = bag.glob("*.mcap")
     with open(path, "rb") as handle:
-        reader = make_reader(handle)
+        reader = make_reader(handle, decoder_factories=[DecoderFactory()])
         out = [(c.topic, m.log_time, bytes(m.data)) for _, c, m in reader.iter_messages()]
-    decoded = sum(1 for m in read_ros2_messages(str(path)) if m.ros_msg is not None)
+        decoded = sum(1 for *_, ros in reader.iter_decoded_messages() if ros is not None)
     assert decoded == len(out)
     return out
 
