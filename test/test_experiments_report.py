@@ -213,3 +213,12 @@ def test_links_only_to_figures_that_exist_when_asked(experiment, tmp_path: Path)
     images = [line for line in text.splitlines() if line.startswith("![")]
     assert images == ["![methods arena1](img/paper_methods_arena1.png)"]
     assert len([x for x in render_report(*args).splitlines() if x.startswith("![")]) > 1
+
+
+def test_results_made_before_the_fresh_control_say_so(experiment, tmp_path: Path) -> None:
+    rows = make_rows(experiment)
+    args = (experiment, rows, tmp_path / "img", tmp_path / "r.md", "c")
+    assert "predate that protocol" not in render_report(*args)
+    for row in rows.values():
+        row.pop("fresh_pucks", None)
+    assert "predate that protocol" in render_report(*args)

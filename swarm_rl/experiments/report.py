@@ -47,6 +47,17 @@ def _table(header: list[str], body: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
+def _without_control(done, rows: dict) -> str:
+    """A note when no learning run of the store has a fresh arm (made before it existed)."""
+    keys = [run.run_id for run in done if run.learns and run.run_id in rows]
+    if not keys or any(rows[k].get("fresh_pucks") is not None for k in keys):
+        return ""
+    return (
+        " **These results predate that protocol: no learning run has a fresh arm, and "
+        "the fixed methods' evaluation started without the warm-up.**"
+    )
+
+
 def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]:
     runs = expand(experiment)
     done = [run for run in runs if run.run_id in rows or run.legacy_id in rows]
@@ -67,7 +78,8 @@ def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]
         "in the same world (no reset between the phases); the metric is the pucks "
         "delivered during the evaluation. For each learning method the evaluation is run "
         "twice from identical copies of the world and robots at the end of learning: with "
-        "the learned tables and with fresh (untrained) ones (the *fresh* control).",
+        "the learned tables and with fresh (untrained) ones (the *fresh* control)."
+        + _without_control(done, rows),
         f"- Readings: {', '.join(f'`{r.name}`' for r in experiment.readings)}.",
         f"- Code versions of the rows: {_versions(done, rows)}.",
         f"- Runs finished: {len(done)} of {len(runs)} ({len(learning)} with a learning phase), "
