@@ -38,6 +38,8 @@ import math
 import numpy as np
 from numba import njit
 
+from sim_world.kernels import add_contact
+
 __all__ = ["BODY_HEIGHT", "CAMERA_HEIGHT", "LED_HEIGHT", "LED_RING", "T_TOP", "sense_argos"]
 
 _FOOTBOT_RADIUS = 0.085036758  # footbot_entity.cpp BODY_RADIUS, m
@@ -208,13 +210,7 @@ def _near(xy, first, robots, a, reach2, near, near_d2, touch2, rows, normals, co
         if not d2 < reach2:
             continue
         if d2 < touch2 and d2 > 0.0:
-            distance = math.sqrt(d2)  # the unit normal, divided as numpy divides complex
-            rat = 0.0 / distance
-            scale = 1.0 / (distance + 0.0 * rat)
-            rows[contacts] = a
-            normals[contacts, 0] = (dx + dy * rat) * scale
-            normals[contacts, 1] = (dy - dx * rat) * scale
-            contacts += 1
+            contacts = add_contact(a, dx, dy, d2, rows, normals, contacts)
         i = count
         while i > 0 and near_d2[i - 1] > d2:  # insertion sort, stable
             near[i], near_d2[i] = near[i - 1], near_d2[i - 1]

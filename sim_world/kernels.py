@@ -46,6 +46,19 @@ def _cmul(ar, ai, br, bi):
 
 
 @njit(cache=True)
+def add_contact(a, dx, dy, d2, rows, normals, contacts):
+    """Append robot a's touching pair, unit normal (dx, dy) / sqrt(d2) (divided as numpy
+    divides complex by real), to `rows` and `normals`; returns the new contact count."""
+    distance = math.sqrt(d2)
+    rat = 0.0 / distance
+    scale = 1.0 / (distance + 0.0 * rat)
+    rows[contacts] = a
+    normals[contacts, 0] = (dx + dy * rat) * scale
+    normals[contacts, 1] = (dy - dx * rat) * scale
+    return contacts + 1
+
+
+@njit(cache=True)
 def sense_batch(
     xy,  # (B, 2) centres, m
     theta,  # (B,) headings in (-pi, pi], rad
@@ -115,14 +128,7 @@ def sense_batch(
             if not d2 < reach2:
                 continue
             if d2 < touch2 and d2 > 0.0:
-                # unit normal (dx, dy) / D, divided as numpy divides complex by real
-                distance = math.sqrt(d2)
-                rat = 0.0 / distance
-                scale = 1.0 / (distance + 0.0 * rat)
-                contact_rows[contacts] = a
-                contact_normals[contacts, 0] = (dx + dy * rat) * scale
-                contact_normals[contacts, 1] = (dy - dx * rat) * scale
-                contacts += 1
+                contacts = add_contact(a, dx, dy, d2, contact_rows, contact_normals, contacts)
             fr, fi = _cmul(dx, dy, ur, ui)  # the other's centre in the observer's frame
             # Only sectors near the bearing can hold the disc: it is within
             # hw + asin(R / D) of a sector it is in, asin(R / D) <= 30 deg
