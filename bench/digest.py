@@ -14,10 +14,14 @@ from an earlier run).
     python bench/digest.py [--ticks 2000] [--save FILE | --check FILE] [--quick]
 
 bench/digest_golden.txt holds the digests at the issue-11 defaults for --ticks
-2000; its *-previous-* cases run the defaults before issue 11 and equal the
-digests those defaults gave since commit 42382e4. The robot cases depend on
-numpy's SIMD code paths (issue 15): check on the same CPU family and library
-versions (made on an Intel Xeon with AVX-512).
+2000; its *-previous-* cases run the defaults before issue 11. Every case
+was regenerated when the simulation's exp, log, sin, cos and atan2 moved
+from numpy and the C library to sim_world.fmath (issue 15): since then no
+digest depends on the CPU. Checked identical on an Intel Xeon with AVX-512
+under NPY_DISABLE_CPU_FEATURES unset, "X86_V4" and "X86_V3 X86_V4", and
+with NUMBA_CPU_NAME=generic (test/test_cpu_independence.py runs all four in
+CI). Before that change the robot cases differed between AVX-512 and AVX2
+code paths.
 """
 
 from __future__ import annotations

@@ -38,6 +38,7 @@ import math
 import numpy as np
 from numba import njit
 
+from sim_world import fmath
 from sim_world.kernels import add_contact
 
 __all__ = ["BODY_HEIGHT", "CAMERA_HEIGHT", "LED_HEIGHT", "LED_RING", "T_TOP", "sense_argos"]
@@ -51,9 +52,9 @@ T_TOP = (CAMERA_HEIGHT - BODY_HEIGHT) / (CAMERA_HEIGHT - LED_HEIGHT)
 """Fraction of the camera-to-LED segment above the top of any body."""
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
-_TAN_22_5 = math.tan(math.radians(22.5))
+_TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (sim_world.fmath)
 _NEAREST_FIRST = np.array([0, 1, -1, 2, -2, 3, -3, 4])
-_AXES = np.array([[math.cos(k * math.pi / 4), math.sin(k * math.pi / 4)] for k in range(8)])
+_AXES = np.stack(fmath.sincos(np.arange(8) * (math.pi / 4))[::-1], axis=1)  # (cos, sin)
 
 
 @njit(cache=True)
@@ -123,11 +124,11 @@ def _occluded(xy, near, count, cx, cy, lx, ly, r2):
 
 
 @njit(cache=True)
-def _led_positions(xy, theta, ring):
+def _led_positions(xy, cos_t, sin_t, ring):
     """(B, 8, 2) centres of every robot's LEDs: at its heading + j * 45 deg, `ring` out."""
     out = np.empty((xy.shape[0], SECTORS, 2))
     for b in range(xy.shape[0]):
-        c, s = ring * math.cos(theta[b]), ring * math.sin(theta[b])
+        c, s = ring * cos_t[b], ring * sin_t[b]
         for j in range(SECTORS):
             out[b, j, 0] = xy[b, 0] + (c * _AXES[j, 0] - s * _AXES[j, 1])
             out[b, j, 1] = xy[b, 1] + (c * _AXES[j, 1] + s * _AXES[j, 0])
@@ -224,6 +225,8 @@ def _near(xy, first, robots, a, reach2, near, near_d2, touch2, rows, normals, co
 def sense_argos(
     xy,  # (B, 2) centres, m
     theta,  # (B,) headings in (-pi, pi], rad
+    cos_t,  # (B,) cos(theta) (sim_world.fmath: the same bits on every CPU)
+    sin_t,  # (B,) sin(theta)
     led,  # (B,) uint8
     robots,  # robots per world
     geometry,  # (side, radius, range_max, cos(half_width), touch2, camera_range^2,
@@ -240,7 +243,7 @@ def sense_argos(
     side, radius, range_max = geometry[0], geometry[1], geometry[2]
     touch2, floor, touch_wall = geometry[4], geometry[6], geometry[7]
     span = int(geometry[8])  # sectors either side of an LED's nearest one to test
-    leds = _led_positions(xy, theta, LED_RING * radius)
+    leds = _led_positions(xy, cos_t, sin_t, LED_RING * radius)
     # robots that can matter to an observer: rays (range_max + 2 R), LEDs in the
     # camera's range and bodies occluding them (camera range + LED ring + R)
     reach = math.sqrt(geometry[5]) + (LED_RING + 1.0) * radius
@@ -256,7 +259,7 @@ def sense_argos(
         first = a - a % robots
         walls[a, 0], walls[a, 1] = side - ax < touch_wall, side - ay < touch_wall
         walls[a, 2], walls[a, 3] = ax < touch_wall, ay < touch_wall
-        hx, hy = math.cos(theta[a]), math.sin(theta[a])
+        hx, hy = cos_t[a], sin_t[a]
         count, contacts = _near(
             xy, first, robots, a, reach2, near, near_d2, touch2, contact_rows, contact_normals,
             contacts,

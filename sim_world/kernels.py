@@ -25,7 +25,7 @@ __all__ = ["deliveries", "first_free", "hold_back", "nearest_puck", "puck_reach"
 
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
-_TAN_22_5 = math.tan(math.radians(22.5))
+_TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (sim_world.fmath)
 _INF_BITS = np.int64(np.array(np.inf).view(np.int64).item())
 
 

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim_world import fmath
 from sim_world.argos_sensing import sense_argos
 from sim_world.config import SECTORS
 from sim_world.kernels import sense_batch
@@ -50,7 +51,7 @@ __all__ = ["Contacts", "Sensed", "SensorModel", "wrap_angle"]
 
 TWO_PI = 2.0 * math.pi
 _SECTOR_ANGLES = np.arange(SECTORS) * (TWO_PI / SECTORS)
-_SECTOR_UNITS = np.exp(1j * _SECTOR_ANGLES)  # e^{i k 45 deg}
+_SECTOR_SIN, _SECTOR_COS = fmath.sincos(_SECTOR_ANGLES)  # e^{i k 45 deg}: every CPU's bits
 # Observation.kinds is 2 * (in range) - (robot seen), which needs these values
 if (KIND_NONE, KIND_ROBOT, KIND_WALL) != (0, 1, 2):
     raise RuntimeError("sim_world.sensing assumes kinds none 0, robot 1, wall 2")
@@ -132,8 +133,8 @@ class SensorModel:
                 radius,
                 (2.0 * radius + range_max) ** 2,  # centre distance possibly in range
                 (2.0 * radius + robot_touch) ** 2,  # touching
-                math.cos(half_width),
-                math.sin(half_width),
+                float(fmath.cos(half_width)),
+                float(fmath.sin(half_width)),
                 range_max + radius,  # in range, from the observer's centre
                 range_min if clamp_below_min else 0.0,
                 radius + touch_margin,  # touching a wall
@@ -148,7 +149,7 @@ class SensorModel:
                 side,
                 radius,
                 range_max,
-                math.cos(half_width),
+                float(fmath.cos(half_width)),
                 (2.0 * radius + robot_touch) ** 2,
                 (range_max + 1.5 * radius) ** 2,  # the plugin's camera range, from the centre
                 range_min if clamp_below_min else 0.0,
@@ -158,16 +159,17 @@ class SensorModel:
                 max(0, math.ceil((half_width - math.radians(22.5)) / (TWO_PI / SECTORS) - 1e-9)),
                 # a robot whose LEDs are within asin(ring / D) of its bearing, under
                 # this, has them all in the 3 sectors nearest the bearing
-                math.sin(math.radians(67.5) - half_width)
+                float(fmath.sin(math.radians(67.5) - half_width))
                 if half_width < math.radians(67.5)
                 else -1.0,
             ]
         )
-        sector = _SECTOR_UNITS
-        left = np.exp(-1j * (_SECTOR_ANGLES + half_width))
-        right = np.exp(-1j * (_SECTOR_ANGLES - half_width))
+        # e^{i k 45 deg}, e^{-i (k 45 deg + hw)}, e^{-i (k 45 deg - hw)}: real, imaginary
+        left_sin, left_cos = fmath.sincos(_SECTOR_ANGLES + half_width)
+        right_sin, right_cos = fmath.sincos(_SECTOR_ANGLES - half_width)
         self._units = tuple(
-            np.ascontiguousarray(part) for z in (sector, left, right) for part in (z.real, z.imag)
+            np.ascontiguousarray(part)
+            for part in (_SECTOR_COS, _SECTOR_SIN, left_cos, -left_sin, right_cos, -right_sin)
         )
         self._key_low = np.int64((1 << max(1, (robots - 1).bit_length())) - 1)
         rows = worlds * robots
@@ -193,12 +195,12 @@ class SensorModel:
         state = np.empty((rows, SECTORS), dtype=np.uint8)
         walls = np.empty((rows, 4), dtype=bool)
         out = (ranges, kinds, heading, state, walls, self._contact_rows, self._contact_normals)
+        sin_t, cos_t = fmath.sincos(theta)
         if self.model == "argos":
-            count = sense_argos(xy, theta, led, self.robots, self._argos, *out)
+            count = sense_argos(xy, theta, cos_t, sin_t, led, self.robots, self._argos, *out)
         else:
-            unit = np.exp(-1j * theta)  # e^{-i theta}
             count = sense_batch(
-                xy, theta, unit.real.copy(), unit.imag.copy(), led, self.robots,
+                xy, theta, cos_t, -sin_t, led, self.robots,
                 self._geometry, *self._units, self._key_low, *out,
             )  # fmt: skip
         if self.report_scale != 1.0:

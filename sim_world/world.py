@@ -35,6 +35,7 @@ from typing import Any
 
 import numpy as np
 
+from sim_world import fmath
 from sim_world.config import WorldConfig
 from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach
 from sim_world.physics import SPARE_ROWS, Arena
@@ -273,8 +274,9 @@ class WorldBatch:
     def _drive(self, linear: np.ndarray, angular: np.ndarray) -> None:
         heading = self._theta + angular * (0.5 * self.config.dt)
         velocity = np.empty((self.rows, 2))
-        np.multiply(linear, np.cos(heading), out=velocity[:, 0])
-        np.multiply(linear, np.sin(heading), out=velocity[:, 1])
+        sin, cos = fmath.sincos(heading)  # the same bits on every CPU
+        np.multiply(linear, cos, out=velocity[:, 0])
+        np.multiply(linear, sin, out=velocity[:, 1])
         velocity = self._hold_back(velocity)
         n = self.robots
         self._drives[:, :n, :2] = velocity.reshape(self.worlds, n, 2)

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim_world import fmath
+
 from .states import KIND_ROBOT, SENSORS, STEP
 
 VECTORIAL_ACTIONS = 8
@@ -26,8 +28,7 @@ ALGORITHMS = ("repel", "dynamic_window", "aggression")
 REPEL, DYNAMIC_WINDOW, AGGRESSION = 0, 1, 2
 
 _BEARINGS = np.arange(SENSORS) * STEP
-_COS = np.cos(_BEARINGS)
-_SIN = np.sin(_BEARINGS)
+_SIN, _COS = fmath.sincos(_BEARINGS)  # the same bits on every CPU (sim_world.fmath)
 # sensors by angular distance from straight ahead; ties go counter-clockwise first
 _DW_ORDER = np.array([0, 1, 7, 2, 6, 3, 5, 4])
 _DW_RANK = np.argsort(_DW_ORDER)
@@ -47,10 +48,14 @@ def repel(kinds: np.ndarray) -> np.ndarray:
     turns around (pi).
     """
     robot = kinds == KIND_ROBOT
-    sx = robot @ _COS
-    sy = robot @ _SIN
-    cancel = np.hypot(sx, sy) < 1e-9
-    return np.where(cancel, np.pi, np.arctan2(-sy, -sx))
+    # the sums in sensor order (a matrix product's order depends on the BLAS kernel)
+    sx = np.where(robot[:, 0], _COS[0], 0.0)
+    sy = np.where(robot[:, 0], _SIN[0], 0.0)
+    for j in range(1, SENSORS):
+        sx = sx + np.where(robot[:, j], _COS[j], 0.0)
+        sy = sy + np.where(robot[:, j], _SIN[j], 0.0)
+    cancel = np.sqrt(sx * sx + sy * sy) < 1e-9
+    return np.where(cancel, np.pi, fmath.atan2(-sy, -sx))
 
 
 def dynamic_window(ranges: np.ndarray, clearance: float) -> np.ndarray:

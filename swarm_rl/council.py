@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim_world import fmath
+
 DIRECTIONS = 8
 ANGLES_DEG = np.arange(DIRECTIONS) * 45.0
 
@@ -28,7 +30,7 @@ def kernel(sigma: float, unit: str) -> np.ndarray:
     diff = np.where(diff > 180.0, 360.0 - diff, diff)
     if unit == "step":
         diff = diff / 45.0
-    return np.exp(-0.5 * (diff / sigma) ** 2)
+    return fmath.exp(-0.5 * (diff / sigma) ** 2)
 
 
 def distribution(votes: np.ndarray, weights: np.ndarray) -> np.ndarray:

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sim_world import fmath
 from sim_world.types import Command
 
 from . import persistence
@@ -260,11 +261,11 @@ class RobotBatch:
         """Absolute heading (B,) rad from each robot to its nearest base."""
         centres = self.geometry.base_centres
         if len(centres) == 1:
-            return np.arctan2(centres[0, 1] - pose[:, 1], centres[0, 0] - pose[:, 0])
+            return fmath.atan2(centres[0, 1] - pose[:, 1], centres[0, 0] - pose[:, 0])
         diff = centres[None, :, :] - pose[:, None, :2]
-        nearest = np.einsum("bkd,bkd->bk", diff, diff).argmin(axis=1)
+        nearest = (diff[:, :, 0] * diff[:, :, 0] + diff[:, :, 1] * diff[:, :, 1]).argmin(axis=1)
         d = diff[np.arange(len(diff)), nearest]
-        return np.arctan2(d[:, 1], d[:, 0])
+        return fmath.atan2(d[:, 1], d[:, 0])
 
     def _steer(self, tick, wall_near, carrying, theta, home, u) -> None:
         """Foraging target headings of the robots not executing an avoidance action.

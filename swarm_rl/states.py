@@ -50,7 +50,7 @@ def extended_states(block: np.ndarray, neighbour_heading: np.ndarray) -> np.ndar
 
 def full_state(block: np.ndarray) -> np.ndarray:
     """Full boolean state index (M,) int64 in 0..255: bit i set when sensor i is blocked."""
-    return block.astype(np.int64) @ _BITS
+    return block.astype(np.int64) @ _BITS  # exact: integers
 
 
 def robots_in_collision(block: np.ndarray, neighbour_heading: np.ndarray) -> np.ndarray:

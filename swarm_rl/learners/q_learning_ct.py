@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim_world import fmath
+
 from .common import epsilon_greedy
 
 
@@ -63,6 +65,6 @@ class QLearningCT:
         best_next = self.values[rows, next_states].max(axis=1)
         # alpha_t = 1 - exp(-lambda tau)  (paper, Section 5.2)
         durations = np.asarray(durations, dtype=float)
-        alpha = 1.0 - np.exp(-self.lam * durations)
-        target = rewards + np.exp(-self.discount_rate * durations) * best_next
+        alpha = 1.0 - fmath.exp(-self.lam * durations)
+        target = rewards + fmath.exp(-self.discount_rate * durations) * best_next
         self.values[rows, states, actions] = old + alpha * (target - old)
