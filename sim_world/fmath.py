@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["atan2", "cos", "exp", "log", "sin", "sincos"]
+__all__ = ["atan2", "cos", "exp", "log", "log_count", "sin", "sincos"]
 
 # ln 2 in two parts: the high part has 32 significant bits, so k * _LN2_HI is
 # exact for |k| < 2^21 (fdlibm's split).
@@ -66,14 +66,9 @@ _PIO2_1 = 1.57079632673412561417e00
 _PIO2_2 = 6.07710050630396597660e-11
 _PIO2_3 = 2.02226624871116645580e-21
 _TWO_OVER_PI = 6.36619772367581382433e-01
-_SIN_SERIES = tuple(
-    (-1.0) ** n / float(np.prod(np.arange(1, 2 * n + 2, dtype=np.float64)))
-    for n in range(8, 0, -1)
-)
-_COS_SERIES = tuple(
-    (-1.0) ** n / float(np.prod(np.arange(1, 2 * n + 1, dtype=np.float64)))
-    for n in range(9, 0, -1)
-)
+# arrays: sincos also compiles with numba (sim_world.kernels.sincos)
+_SIN_SERIES = np.array([(-1.0) ** n / np.prod(np.arange(1.0, 2 * n + 2)) for n in range(8, 0, -1)])
+_COS_SERIES = np.array([(-1.0) ** n / np.prod(np.arange(1.0, 2 * n + 1)) for n in range(9, 0, -1)])
 
 _PI = 3.14159265358979311600e00
 _HALF_PI = 1.57079632679489655800e00
@@ -121,14 +116,38 @@ def log(x: np.ndarray | float) -> np.ndarray:
     return np.where(positive | (x == 0.0) | (x == np.inf), out, np.nan)
 
 
+_LOG_COUNTS = np.zeros(1)  # log n for n < len, grown by doubling (index 0 unused)
+
+
+def log_count(n: np.ndarray) -> np.ndarray:
+    """log n for integer counts n >= 1 (any shape): ``log``'s bits, from a table."""
+    global _LOG_COUNTS
+    n = np.asarray(n)
+    top = int(n.max(initial=1))
+    if top >= len(_LOG_COUNTS):
+        size = 1 << top.bit_length()
+        _LOG_COUNTS = log(np.arange(size, dtype=np.float64))
+    return _LOG_COUNTS[n]
+
+
 def sincos(x: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
-    """(sin x, cos x), elementwise, float64, for |x| < 2^20."""
+    """(sin x, cos x), elementwise, float64, for |x| < 2^20.
+
+    The same source compiles with numba for arrays (``sim_world.kernels.sincos``,
+    used by the world's drive and sensors), to the same bits (test_cpu_independence).
+    """
     x = np.asarray(x, dtype=np.float64)
     k = np.rint(x * _TWO_OVER_PI)
     r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_3
     z = r * r
-    s = r + r * z * _horner(z, _SIN_SERIES)
-    c = 1.0 + z * _horner(z, _COS_SERIES)
+    ps = np.full_like(z, _SIN_SERIES[0])  # Horner, from the highest power (as _horner)
+    for coefficient in _SIN_SERIES[1:]:
+        ps = ps * z + coefficient
+    pc = np.full_like(z, _COS_SERIES[0])
+    for coefficient in _COS_SERIES[1:]:
+        pc = pc * z + coefficient
+    s = r + r * z * ps
+    c = 1.0 + z * pc
     quadrant = np.bitwise_and(k.astype(np.int64), 3)
     sin = np.where(quadrant == 0, s, np.where(quadrant == 1, c, np.where(quadrant == 2, -s, -c)))
     cos = np.where(quadrant == 0, c, np.where(quadrant == 1, -s, np.where(quadrant == 2, -c, s)))

@@ -44,7 +44,7 @@ import numpy as np
 from sim_world import fmath
 from sim_world.argos_sensing import sense_argos
 from sim_world.config import SECTORS
-from sim_world.kernels import sense_batch
+from sim_world.kernels import sense_batch, sincos
 from sim_world.types import KIND_NONE, KIND_ROBOT, KIND_WALL
 
 __all__ = ["Contacts", "Sensed", "SensorModel", "wrap_angle"]
@@ -195,7 +195,7 @@ class SensorModel:
         state = np.empty((rows, SECTORS), dtype=np.uint8)
         walls = np.empty((rows, 4), dtype=bool)
         out = (ranges, kinds, heading, state, walls, self._contact_rows, self._contact_normals)
-        sin_t, cos_t = fmath.sincos(theta)
+        sin_t, cos_t = sincos(theta)
         if self.model == "argos":
             count = sense_argos(xy, theta, cos_t, sin_t, led, self.robots, self._argos, *out)
         else:

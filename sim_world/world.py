@@ -35,9 +35,8 @@ from typing import Any
 
 import numpy as np
 
-from sim_world import fmath
 from sim_world.config import WorldConfig
-from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach
+from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach, sincos
 from sim_world.physics import SPARE_ROWS, Arena
 from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
 from sim_world.seeding import world_rng
@@ -274,7 +273,7 @@ class WorldBatch:
     def _drive(self, linear: np.ndarray, angular: np.ndarray) -> None:
         heading = self._theta + angular * (0.5 * self.config.dt)
         velocity = np.empty((self.rows, 2))
-        sin, cos = fmath.sincos(heading)  # the same bits on every CPU
+        sin, cos = sincos(heading)  # sim_world.fmath's, compiled: the same bits on every CPU
         np.multiply(linear, cos, out=velocity[:, 0])
         np.multiply(linear, sin, out=velocity[:, 1])
         velocity = self._hold_back(velocity)

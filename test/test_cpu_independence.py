@@ -49,6 +49,12 @@ def test_accuracy_against_the_c_library() -> None:
     assert _ulps(fmath.atan2(y, x), _reference(math.atan2, y, x)) <= 4.0
 
 
+def test_log_count_is_log() -> None:
+    counts = np.array([[1, 2, 3], [1023, 1024, 70_000]])
+    assert np.array_equal(fmath.log_count(counts), fmath.log(counts.astype(float)))
+    assert fmath.log_count(np.array([5])).shape == (1,)
+
+
 def test_special_values() -> None:
     assert fmath.exp(0.0) == 1.0 and fmath.log(1.0) == 0.0
     assert fmath.exp(-800.0) == 0.0 and fmath.exp(800.0) == np.inf
@@ -82,6 +88,15 @@ def test_bits_pinned() -> None:
     A CPU, numpy build or dispatch level that rounds one result otherwise fails here.
     """
     assert _grid_digest() == "51ec00bc18e4235cbae87b3a6739f95eff997a3d0be736599a10b1e3eec28bca"
+
+
+def test_compiled_sincos_has_the_same_bits() -> None:
+    """The world's numba-compiled sincos is fmath.sincos's source, to the bit."""
+    from sim_world.kernels import sincos
+
+    x = np.random.default_rng(5).uniform(-1e5, 1e5, 100_000)
+    for compiled, plain in zip(sincos(x), fmath.sincos(x), strict=True):
+        assert np.array_equal(compiled, plain)
 
 
 # modules whose arithmetic decides a run (not plots, markers or reports)

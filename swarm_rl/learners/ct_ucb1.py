@@ -137,7 +137,7 @@ class CTUCB1:
         # UCB1: v_a + c (x_max - x_min) sqrt(2 ln n / n_a); untried arms first
         scale = self._scale(rows)
         scale *= self.exploration
-        log_n = fmath.log(np.maximum(np.add.reduce(count, axis=-1), 1))
+        log_n = fmath.log_count(np.maximum(np.add.reduce(count, axis=-1), 1))
         log_n *= 2.0
         # the same operations as v + scale * sqrt(2 ln n / max(n_a, 1)), in place
         bonus = np.divide(log_n[..., None], np.maximum(count, 1))
