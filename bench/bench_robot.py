@@ -7,9 +7,14 @@ Prints, with the command line and the machine:
 2. world + robots in one process (WorldBatch + RobotBatch, modular,
    learning), robot-steps/s, and the robots' share of the time;
 3. 12 simulated hours of learning with 36 robots (one world): measured over
-   --ticks ticks and projected, or run in full with --full-12h.
+   --ticks ticks and projected, or run in full with --full-12h;
+4. scaling, one world of N = 1, 4, 16, 36 robots: world + robots, then the
+   world alone replaying the same commands (the same world work), side by
+   side in one run: CPU us per tick of each, the robot core's share of the
+   world's tick, the ratio of the robot-steps/s, and a least-squares split
+   of the world + robots tick into a fixed cost and a cost per robot.
 
-Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 3000]
+Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 3000] [--scaling-only]
 """
 
 from __future__ import annotations
@@ -35,15 +40,53 @@ ROBOTS = 36
 TWELVE_HOURS = 12 * 3600 * 10  # ticks at 10 Hz
 
 
-def setup(method: str, arena: str, worlds: int, learning: bool = True):
+def setup(method: str, arena: str, worlds: int, learning: bool = True, robots: int = ROBOTS):
     world_config = load_world_config(arena=arena)
     geometry = ArenaGeometry.from_arena(world_config.arena)
     config = with_overrides(RobotConfig(), {"method.name": method})
-    world = WorldBatch(world_config, ROBOTS, worlds)
+    world = WorldBatch(world_config, robots, worlds)
     seeds = list(range(worlds))
     obs, _ = world.reset(seeds=seeds)
-    robots = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, learning=learning)
-    return world, robots, obs, config, geometry, seeds
+    batch = RobotBatch.for_worlds(config, geometry, seeds, robots, learning=learning)
+    return world, batch, obs, config, geometry, seeds
+
+
+def scaling(method: str, arena: str, ticks: int, counts=(1, 4, 16, 36)) -> None:
+    """Part 4 (module docstring)."""
+    print(f"scaling, {method}, 1 world, {ticks} ticks (CPU time):")
+    print("     N  world+robots us/tick  world us/tick  robots us/tick  robot share of world tick"
+          "  robot-steps/s world+robots / world")  # fmt: skip
+    totals = []
+    for n in counts:
+        world, robots, obs, *_ = setup(method, arena, 1, robots=n)
+        commands = []
+        warm = ticks // 10  # untimed first ticks (caches, first stages)
+        for _ in range(warm):
+            commands.append(robots.act(obs))
+            obs, _ = world.step(commands[-1])
+        robot_cpu, cpu = 0.0, time.process_time()
+        for _ in range(ticks):
+            start = time.process_time()
+            command = robots.act(obs)
+            robot_cpu += time.process_time() - start
+            commands.append(command)
+            obs, _ = world.step(command)
+        both = time.process_time() - cpu
+        replay, *_ = setup(method, arena, 1, robots=n)
+        for command in commands[:warm]:
+            replay.step(command)
+        cpu = time.process_time()
+        for command in commands[warm:]:
+            replay.step(command)
+        alone = time.process_time() - cpu
+        totals.append(both / ticks * 1e6)
+        print(
+            f"{n:6d}  {both / ticks * 1e6:20.0f}  {alone / ticks * 1e6:13.0f}  "
+            f"{robot_cpu / ticks * 1e6:14.0f}  {robot_cpu / alone:25.0%}"
+            f"  {n * ticks / both:,.0f} / {n * ticks / alone:,.0f} = {alone / both:.2f}"
+        )
+    slope, intercept = np.polyfit(np.array(counts, dtype=float), np.array(totals), 1)
+    print(f"world + robots per tick: {intercept:.0f} us fixed + {slope:.1f} us per robot (fit)")
 
 
 def run(world, robots, obs, ticks: int) -> tuple[float, float, float]:
@@ -97,8 +140,12 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--worlds", type=int, default=20, help="worlds batched in part 2")
     parser.add_argument("--ticks", type=int, default=3000)
     parser.add_argument("--full-12h", action="store_true", help="run the 12 hours in full")
+    parser.add_argument("--scaling-only", action="store_true", help="only part 4")
     opts = parser.parse_args(args)
     print(describe())
+    if opts.scaling_only:
+        scaling(opts.method, opts.arena, opts.ticks)
+        return 0
     robot_alone(opts.method, opts.arena, 1, opts.ticks)
     robot_alone(opts.method, opts.arena, opts.worlds, max(300, opts.ticks // opts.worlds))
     per_tick = world_and_robots(opts.method, opts.arena, 1, opts.ticks)
@@ -112,6 +159,7 @@ def main(args: list[str] | None = None) -> int:
             f"12 simulated hours, {ROBOTS} robots, learning (projected from {opts.ticks} "
             f"ticks): {per_tick * TWELVE_HOURS:.0f} s CPU (target: under 180 s)"
         )
+    scaling(opts.method, opts.arena, opts.ticks)
     return 0
 
 
