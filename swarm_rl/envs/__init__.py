@@ -4,10 +4,21 @@
   drives its own motors every tick.
 - `ForagingVectorEnv` (`gymnasium.vector.VectorEnv`): many worlds batched
   (`sim_world.WorldBatch`), one swarm per sub-environment, fixed horizons.
+- `ForagingStageEnv` (`pettingzoo.ParallelEnv`): the paper's decision
+  problem; the robots forage by themselves and the outside learner chooses
+  the avoidance action when a collision stage begins (a semi-MDP step).
 
-Observations, actions, rewards and seeding: `swarm_rl.envs.tick`.
+Observations, actions, rewards and seeding: `swarm_rl.envs.tick` and
+`swarm_rl.envs.stage`.
 """
 
+from swarm_rl.envs.stage import ForagingStageEnv
 from swarm_rl.envs.tick import OBS_SIZE, ForagingParallelEnv, ForagingVectorEnv, encode_observation
 
-__all__ = ["OBS_SIZE", "ForagingParallelEnv", "ForagingVectorEnv", "encode_observation"]
+__all__ = [
+    "OBS_SIZE",
+    "ForagingParallelEnv",
+    "ForagingStageEnv",
+    "ForagingVectorEnv",
+    "encode_observation",
+]
