@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/DecisionRecord.msg"
   "msg/WorldEvent.msg"
   "msg/WorldEvents.msg"
+  "msg/Announce.msg"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs sensor_msgs
 )
 

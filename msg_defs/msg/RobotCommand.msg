@@ -24,7 +24,10 @@ geometry_msgs/Twist twist
 uint8 led_state
 
 # Identifies the running controller that sent this command: a random
-# non-zero number drawn when the controller's node starts (0: not given).
-# Commands for one robot from two senders at once mean two controllers run
-# for it; the arena then stops the run with an error.
+# non-zero number drawn when the controller's node starts, the one it
+# announced (Announce.sender). Required: a command with sender 0 is
+# dropped and counted (no_sender), as are the commands of a sender whose
+# announcement the arena refused (refused_sender). Commands for one robot
+# from two senders at once mean two controllers run for it; the arena then
+# stops the run with an error.
 uint64 sender

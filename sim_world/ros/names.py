@@ -42,3 +42,9 @@ def robot_from_namespace(ns: str) -> int | None:
 def frame_id(robot: int) -> str:
     """The body frame of robot `robot`, e.g. ``robot_3/base_link``."""
     return f"{NAMESPACE_PREFIX}{robot}/base_link"
+
+
+# The start-up handshake (swarm_msgs/Announce on each; docs/ros.md, "Start-up").
+ANNOUNCE = "/swarm/announce"  # controllers -> arena, recorder: one per robot
+RECORDER_ANNOUNCE = "/swarm/recorder"  # recorders -> arena (with a liveliness lease)
+RUN = "/swarm/run"  # arena -> all: the run id

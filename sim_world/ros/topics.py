@@ -13,18 +13,24 @@ Topics (robot ``i`` runs in namespace ``/robot_<i>``):
 - ``/world/events``           swarm_msgs/WorldEvents       arena, one per tick (also empty)
 - ``/world/markers``          visualization_msgs/MarkerArray arena, a few per simulated second
 - ``/world/status``           std_msgs/String (JSON)       arena, counters, about once per second
+- ``/swarm/announce``         swarm_msgs/Announce          controllers, one per robot (handshake)
+- ``/swarm/recorder``         swarm_msgs/Announce          recorders (handshake, liveliness)
+- ``/swarm/run``              swarm_msgs/Announce          arena, its run id (handshake)
 """
 
 from __future__ import annotations
 
+from rclpy.duration import Duration
 from rclpy.qos import (
     DurabilityPolicy,
     HistoryPolicy,
+    LivelinessPolicy,
     QoSProfile,
     ReliabilityPolicy,
 )
 
 from sim_world.ros.names import (
+    ANNOUNCE,
     CLOCK,
     COMMAND,
     DECISION,
@@ -32,7 +38,9 @@ from sim_world.ros.names import (
     MARKERS,
     NAMESPACE_PREFIX,
     OBSERVATION,
+    RECORDER_ANNOUNCE,
     ROBOT_TOPICS,
+    RUN,
     STATUS,
     frame_id,
     namespace,
@@ -41,6 +49,9 @@ from sim_world.ros.names import (
 )
 
 __all__ = [
+    "ANNOUNCE",
+    "ANNOUNCE_READER",
+    "ANNOUNCE_WRITER",
     "CLOCK",
     "CLOCK_QOS",
     "COMMAND",
@@ -52,8 +63,13 @@ __all__ = [
     "NAMESPACE_PREFIX",
     "OBSERVATION",
     "RECORDER",
+    "RECORDER_ANNOUNCE",
+    "RECORDER_LEASE",
+    "RECORDER_READER",
+    "RECORDER_WRITER",
     "RECORDS",
     "ROBOT_TOPICS",
+    "RUN",
     "STATUS",
     "frame_id",
     "namespace",
@@ -98,3 +114,45 @@ RECORDER = QoSProfile(
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.VOLATILE,
 )
+
+# The handshake (/swarm/announce, /swarm/recorder, /swarm/run): reliable and
+# transient local, so that an arena started after its controllers (or
+# restarted) gets every writer's newest announcement at once. A writer keeps
+# only its newest one; a reader keeps many, because one keyless topic's
+# history is shared by all its writers (36 controllers announce at once).
+ANNOUNCE_WRITER = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+ANNOUNCE_READER = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1000,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+
+RECORDER_LEASE = 5.0
+"""Wall seconds without a sign of life after which the arena takes a recorder for dead.
+
+DDS asserts the liveliness of a writer with AUTOMATIC liveliness by itself
+while its process lives; a killed process stops asserting it. Not shorter:
+a loaded 2-core machine must not make a live recorder look dead."""
+
+
+def _with_lease(profile: QoSProfile) -> QoSProfile:
+    return QoSProfile(
+        history=profile.history,
+        depth=profile.depth,
+        reliability=profile.reliability,
+        durability=profile.durability,
+        liveliness=LivelinessPolicy.AUTOMATIC,
+        liveliness_lease_duration=Duration(seconds=RECORDER_LEASE),
+    )
+
+
+# /swarm/recorder: as the announcements, with a liveliness lease (writer and
+# reader alike: a reader's lease may not be shorter than its writers').
+RECORDER_WRITER = _with_lease(ANNOUNCE_WRITER)
+RECORDER_READER = _with_lease(ANNOUNCE_READER)
