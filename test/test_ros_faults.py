@@ -146,7 +146,10 @@ def test_every_controller_stalled_at_once_is_waited_for_again_once_it_answers(
 class _Rogue:
     """Answers robot 1's observations with every kind of bad command, then a good one."""
 
+    SENDER = 0x5EED
+
     def __init__(self) -> None:
+        from outside import Announcement
         from rclpy.node import Node
         from swarm_msgs.msg import RobotCommand, RobotObservation
 
@@ -158,9 +161,10 @@ class _Rogue:
         self.node.create_subscription(
             RobotObservation, "observation", self.answer, topics.LOCKSTEP
         )
+        self.announcement = Announcement(self.node, 1, self.SENDER, ["/robot_1/command"])
 
-    def _send(self, tick: int, linear=0.05, angular=0.0, robot=1, led=1) -> None:
-        msg = self.make(tick=tick, robot_id=robot, led_state=led)
+    def _send(self, tick: int, linear=0.05, angular=0.0, robot=1, led=1, sender=SENDER) -> None:
+        msg = self.make(tick=tick, robot_id=robot, led_state=led, sender=sender)
         msg.twist.linear.x, msg.twist.angular.z = linear, angular
         self.pub.publish(msg)
 
@@ -171,6 +175,7 @@ class _Rogue:
         self._send(tick + 1000)  # a tick that does not exist yet
         self._send(tick, robot=0)
         self._send(tick, led=200)
+        self._send(tick, sender=0)  # no sender: dropped (it would hide a duplicate)
         self._send(tick, linear=7.0)  # over-speed: clamped, and used
 
 
@@ -198,7 +203,7 @@ def test_malformed_commands_are_counted_not_fatal(group: Group, tmp_path: Path) 
     summary = json.loads((tmp_path / "a.json").read_text())
     assert summary["ticks"] == 50
     rogue_faults = summary["faults_per_robot"]["1"]
-    for reason in ("not_finite", "wrong_robot", "bad_led", "clamped_linear"):
+    for reason in ("not_finite", "wrong_robot", "bad_led", "clamped_linear", "no_sender"):
         assert rogue_faults[reason] >= 50, (reason, rogue_faults)
     assert rogue_faults["not_finite"] >= 100
     assert "timeout" not in rogue_faults  # its clamped command counted as an answer
@@ -234,7 +239,7 @@ def test_duplicate_robot_id_is_refused(group: Group, tmp_path: Path) -> None:
     group.start("arena", _argv(ARENA, "--robots", "1"))
     assert group.wait("arena", timeout=120) == 2
     log = (tmp_path / "arena.log").read_text()
-    assert "more than one controller publishes commands for robots 0" in log, log
+    assert "more than one controller announced itself for robots 0" in log, log
 
 
 def test_sigterm_stops_a_controller_cleanly(group: Group, tmp_path: Path) -> None:

@@ -43,6 +43,7 @@ from sim_world.ros.conversions import (
     stamp,
 )
 from sim_world.ros.conversions import observation_message as to_message
+from sim_world.ros.handshake import ArenaHandshake, StartupError
 from sim_world.ros.lockstep import CommandCollector
 from sim_world.ros.markers import ArenaMarkers
 from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
@@ -50,10 +51,12 @@ from sim_world.types import Command
 
 log = logging.getLogger("arena")
 DUPLICATED = "duplicate controller"  # the stop reason when a robot has two controllers
+RECORDER_LOST = "recorder lost"  # the stop reason when a recorder died during the run
+RECORDER_LOST_STATUS = 3  # the arena's exit status then
+NO_SENDER = "no_sender"  # a command with sender 0: dropped, counted
+REFUSED = "refused_sender"  # a command from a sender whose announcement was refused
 
-
-class StartupError(RuntimeError):
-    """The run cannot start: controllers missing after the start-up timeout."""
+__all__ = ["ArenaNode", "StartupError", "main"]
 
 
 class ArenaNode(Node):
@@ -96,10 +99,13 @@ class ArenaNode(Node):
             for i in range(robots)
         ]
         self.command_topics = [topics.robot_topic(i, topics.COMMAND) for i in range(robots)]
-        for i, name in enumerate(self.command_topics):
+        self.command_subs = [
             self.create_subscription(
                 RobotCommand, name, functools.partial(self._on_command, i), topics.LOCKSTEP
             )
+            for i, name in enumerate(self.command_topics)
+        ]
+        self.handshake = ArenaHandshake(self, settings.recorders)
         self.delivered_total = 0
         self.ticks = 0
         # One message per robot, refilled every tick (publish copies it out).
@@ -111,38 +117,21 @@ class ArenaNode(Node):
         self.started = time.monotonic()
 
     def _on_command(self, robot: int, msg: RobotCommand) -> None:
-        self.collector.offer(robot, msg, time.monotonic(), msg.sender or None)
+        if not msg.sender:  # the protocol requires it: without it duplicates go unseen
+            self.collector.count(robot, NO_SENDER)
+        elif self.handshake.refused(msg.sender):
+            self.collector.count(robot, REFUSED)
+        else:
+            self.collector.offer(robot, msg, time.monotonic(), msg.sender)
 
     # ---- start-up --------------------------------------------------------------
-    def missing(self) -> list[int]:
-        """Robots whose controller is not matched yet (observation reader or command writer)."""
-        want = 1 + self.settings.recorders
-        return [
-            i
-            for i in range(self.robots)
-            if self.obs_pubs[i].get_subscription_count() < want
-            or self.count_publishers(self.command_topics[i]) < 1
-        ]
-
     def wait_for_controllers(self, executor: Any, stop: runtime.StopFlag) -> None:
-        """Spin until every controller (and recorder) is matched; StartupError on timeout."""
-        deadline = time.monotonic() + self.settings.startup_timeout
-        reported = -1
-        while not stop:
-            missing = self.missing()
-            recorders_ok = self.events_pub.get_subscription_count() >= self.settings.recorders
-            if not missing and recorders_ok:
-                break
-            if len(missing) != reported:
-                reported = len(missing)
-                log.info("waiting for %d of %d controllers", len(missing), self.robots)
-            if time.monotonic() > deadline:
-                what = f"robots {_ranges(missing)}" if missing else "the recorder"
-                raise StartupError(
-                    f"no controller matched for {what} after "
-                    f"{self.settings.startup_timeout:g} s (arena.startup_timeout)"
-                )
-            executor.spin_once(timeout_sec=0.05)
+        """Spin until every controller (and recorder) announced itself and is matched.
+
+        StartupError on a refused announcement or after arena.startup_timeout;
+        see `sim_world.ros.handshake`.
+        """
+        self.handshake.wait(executor, stop, self.settings.startup_timeout)
 
     # ---- ticking ---------------------------------------------------------------
     def publish_observation(self, observation: Any) -> None:
@@ -237,6 +226,7 @@ class ArenaNode(Node):
             "faults": self.collector.totals(),
             "faults_per_robot": self.collector.per_robot(),
             "duplicated": sorted(self.collector.duplicated),
+            "run": f"{self.handshake.run:016x}",
         }
 
     def publish_status(self, sim_time: float, final: bool) -> None:
@@ -248,7 +238,8 @@ class ArenaNode(Node):
         """Reset the world with the seed and tick until `stop` or the configured duration."""
         self.wait_for_controllers(executor, stop)
         observation, _ = self.world.reset(seed=self.seed)
-        log.info("all %d controllers matched; running (%s)", self.robots, self.settings.mode)
+        log.info("all %d controllers announced and matched; running (%s)", self.robots,
+                 self.settings.mode)  # fmt: skip
         realtime = self.settings.mode == "realtime"
         period, started = self.config.dt, time.monotonic()
         self.started = started
@@ -266,6 +257,9 @@ class ArenaNode(Node):
             self.collect(executor, stop, tick_end)
             if self.collector.duplicated:
                 stop.set(DUPLICATED)
+            if lost := self.handshake.recorder_lost(time.monotonic()):
+                log.error("%s", lost)
+                stop.set(RECORDER_LOST)
             if stop:
                 break
             observation, pending = self.advance(observation)
@@ -333,6 +327,8 @@ def main(args: list[str] | None = None) -> None:
             "run exactly once", _ranges(summary["duplicated"]),
         )  # fmt: skip
         runtime.abort(executor, 2)
+    if summary["stopped"] == RECORDER_LOST:
+        runtime.abort(executor, RECORDER_LOST_STATUS)
     node.destroy_node()
     runtime.finish(executor)
 

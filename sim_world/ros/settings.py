@@ -32,7 +32,7 @@ class ArenaNodeConfig(Config):
     resend_period: Seconds = 0.5
     """Wall seconds after which an unanswered observation is published again (lockstep)."""
     startup_timeout: Seconds = 120.0
-    """Wall seconds to wait for every controller (and recorder) to be matched."""
+    """Wall seconds to wait for every controller (and recorder) to announce itself and match."""
     duration: Annotated[float, Field(ge=0)] = 0.0
     """Simulated seconds to run, then stop; 0 runs until stopped."""
     marker_period: Seconds = 1.0
@@ -40,7 +40,10 @@ class ArenaNodeConfig(Config):
     status_period: Seconds = 1.0
     """Simulated seconds between /world/status messages."""
     recorders: Annotated[int, Field(ge=0)] = 0
-    """Recorders to wait for at start-up (a subscriber on /world/events each)."""
+    """Recorders to wait for at start-up (each announces itself on /swarm/recorder).
+
+    While the run goes on, one that dies without withdrawing itself stops it
+    (exit status 3); see docs/ros.md, "Recorder death"."""
 
 
 class ControllerNodeConfig(Config):

@@ -31,6 +31,7 @@ __all__ = [
     "code_version",
     "same_sources",
     "settings_hash",
+    "settings_hash_of",
 ]
 
 SOURCES = ("sim_world", "swarm_rl", "config", "setup.py")
@@ -71,11 +72,12 @@ def code_version() -> str:
 
 def settings_hash(world: object, robot: object) -> str:
     """A 16-hex-digit hash of a resolved world and robot configuration (pydantic models)."""
-    text = json.dumps(
-        {"world": world.model_dump(mode="json"), "robot": robot.model_dump(mode="json")},
-        sort_keys=True,
-        separators=(",", ":"),
-    )
+    return settings_hash_of(world.model_dump(mode="json"), robot.model_dump(mode="json"))
+
+
+def settings_hash_of(world: dict, robot: dict) -> str:
+    """`settings_hash` of the configurations' JSON dumps (as the ROS handshake carries them)."""
+    text = json.dumps({"world": world, "robot": robot}, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

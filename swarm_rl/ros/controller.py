@@ -22,6 +22,7 @@ one executor; their brains are one batch (`swarm_rl.ros.hosted`) unless
 
 from __future__ import annotations
 
+import json
 import logging
 import os
 import secrets
@@ -31,7 +32,7 @@ from typing import Any
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from swarm_msgs.msg import DecisionRecord, RobotCommand, RobotObservation
+from swarm_msgs.msg import Announce, DecisionRecord, RobotCommand, RobotObservation
 
 from sim_world.config import load_world_config
 from sim_world.configio import ConfigError, with_overrides
@@ -40,6 +41,7 @@ from sim_world.ros import params, runtime, topics
 from sim_world.ros.settings import ControllerNodeConfig, load_ros_config
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.ros.announcer import Announcer, carried_over
 from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
 from swarm_rl.ros.hosted import SharedBrain
 from swarm_rl.ros.thinking import Thinking
@@ -106,6 +108,30 @@ class ControllerNode(Node):
         self.stale = 0
         self.next_save = self.settings.save_period
         self.thinking = Thinking()
+        # the handshake: who this is, for the arena and the recorder (swarm_rl.ros.announcer)
+        self.announcer = Announcer(
+            self, Announce.ROLE_CONTROLLER, [self.robot], self.reply.sender,
+            publishes=[f"{ns}/command", f"{ns}/decision"], on_run=self.new_run,
+            settings=json.dumps(self.config.model_dump(mode="json")),
+        )  # fmt: skip
+
+    def new_run(self, previous: int, msg: Announce) -> None:
+        """A new run id from the arena: after another one, the arena was restarted.
+
+        The old run's state goes (the last answer, whose tick the new run
+        counts up to again; the save schedule; the robot's stage, foraging
+        state and random streams); what the robot learned stays
+        (`carried_over`). Then the node announces itself for the new run.
+        """
+        if not previous:
+            return
+        self.last, self.next_save = None, self.settings.save_period
+        if self.brain is not None:
+            self.brain = carried_over(self.brain)
+        if self.shared is not None:
+            self.shared.new_run(msg.run)
+        log.info("robot %d: new run %016x (the arena restarted): its state reset, the "
+                 "learned tables kept", self.robot, msg.run)  # fmt: skip
 
     def _declare(self, name: str, default: Any, description: str) -> Any:
         return params.scalar(self, name, default, description)

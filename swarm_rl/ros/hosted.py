@@ -24,6 +24,7 @@ from typing import Any
 from swarm_msgs.msg import RobotObservation
 
 from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.ros.announcer import carried_over
 from swarm_rl.ros.conversions import command_message, decision_message, observations_from_messages
 from swarm_rl.ros.thinking import Thinking
 
@@ -48,6 +49,7 @@ class SharedBrain:
         self.nodes: list[Any] = [None] * len(ids)
         self.pending: dict[int, RobotObservation] = {}
         self.tick = -1
+        self.run = 0  # the arena's run id of the last restart (swarm_rl.ros.announcer)
         self.thinking = Thinking()
         if policy_in:
             self.brain.load(policy_in)
@@ -76,6 +78,13 @@ class SharedBrain:
         if self.brain.decisions is not None:
             for record in self.brain.decisions.records():
                 self.nodes[record.row].publish_decision(decision_message(record))
+
+    def new_run(self, run: int) -> None:
+        """A restarted arena (run id `run`): keep the learned tables, drop the rest (once)."""
+        if run == self.run:
+            return
+        self.run, self.pending, self.tick = run, {}, -1
+        self.brain = carried_over(self.brain)
 
     def save(self) -> None:
         """Write the batch's learner (and runtime) state to policy_out, atomically."""

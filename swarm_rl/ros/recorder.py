@@ -12,15 +12,30 @@ On SIGINT or SIGTERM it stops subscribing, writes what it received and
 closes the bag (the MCAP summary and ``metadata.yaml``), so the bag is
 complete and readable. A SIGKILL leaves an MCAP file without its summary.
 
-With ``--robots N`` it knows the run's topics in advance and subscribes to
-``/world/events`` only after every other expected topic is subscribed and
-matched; the arena, told to wait for recorders, starts ticking only once
-``/world/events`` has a subscriber, so the bag starts at tick 0.
+It takes part in the start-up handshake (`swarm_rl.ros.announcer`): it
+hears the arena's run id and topics on ``/swarm/run`` and the controllers'
+announcements (with the topics each publishes) on ``/swarm/announce``, and
+subscribes to ``/world/events`` only once every robot of the arena has a
+controller announced and every announced topic is subscribed and matched.
+Then it announces itself on ``/swarm/recorder``; the arena, told to wait for
+recorders, starts ticking only then, so the bag starts at tick 0 with every
+topic. With ``--robots N`` it holds ``/world/events`` back until an arena
+has announced itself; without, it records whatever it finds. On a clean
+stop it withdraws its announcement (``leaving``), so the arena tells a
+recorder stopped on purpose from one that died (docs/ros.md, "Faults").
+
+``metadata.yaml``'s ``custom_data`` gets ``swarm_rl.code_version`` and
+``swarm_rl.settings_hash``: the hash of the arena's world settings and the
+controllers' robot settings as announced (`provenance.settings_hash`, the
+``config_hash`` of results rows; several, comma-separated, when the
+controllers' robot settings differ).
 """
 
 from __future__ import annotations
 
+import json
 import logging
+import secrets
 import time
 from collections import Counter
 from pathlib import Path
@@ -28,9 +43,11 @@ from pathlib import Path
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.rosbag2 import StoragePlugin, Writer
+from swarm_msgs.msg import Announce
 
 from sim_world.ros import runtime, topics
-from swarm_rl.experiments.provenance import code_version
+from swarm_rl.experiments.provenance import code_version, settings_hash_of
+from swarm_rl.ros.announcer import Announcer
 from swarm_rl.ros.bagtypes import TypeStore, bag_qos, message_class
 
 log = logging.getLogger("recorder")
@@ -39,19 +56,12 @@ EXCLUDED = ("/rosout", "/parameter_events")
 """Topics not recorded: ROS's own logging and parameter plumbing."""
 
 
-def expected_topics(robots: int) -> set[str]:
-    """The topics a run of `robots` robots publishes (see `sim_world.ros.topics`)."""
-    names = {topics.CLOCK, topics.EVENTS, topics.MARKERS, topics.STATUS}
-    for i in range(robots):
-        names.update(topics.robot_topic(i, name) for name in topics.ROBOT_TOPICS)
-    return names
-
-
 class Recorder(Node):
     """Subscribes to every topic in the graph (raw) and writes each message to `writer`.
 
-    `robots` (0 = unknown) makes it hold back ``/world/events`` until the
-    other expected topics are matched, see the module docstring.
+    `robots` (0 = unknown) makes it hold back ``/world/events`` until an
+    arena announced itself and the run's other topics are matched, see the
+    module docstring.
     """
 
     def __init__(self, writer: Writer, robots: int = 0) -> None:
@@ -60,9 +70,20 @@ class Recorder(Node):
         self.types = TypeStore()
         self.connections: dict[str, object] = {}
         self.counts: Counter[str] = Counter()
-        self.expected = expected_topics(robots) if robots else set()
+        self.subscriptions_by_topic: dict[str, object] = {}
+        self.robots = robots
         self.closed = False
+        self.controllers: dict[int, Announce] = {}  # sender -> newest announcement
+        self.announced = 0  # the run id this recorder announced itself for
+        self.create_subscription(Announce, topics.ANNOUNCE, self._on_controller,
+                                 topics.ANNOUNCE_READER)  # fmt: skip
+        self.announcer = Announcer(self, Announce.ROLE_RECORDER, [], secrets.randbits(63) | 1,
+                                   publishes=[], automatic=False)  # fmt: skip
         self.create_timer(0.1, self.discover)
+
+    def _on_controller(self, msg: Announce) -> None:
+        if msg.role == Announce.ROLE_CONTROLLER and msg.sender:
+            self.controllers[msg.sender] = msg
 
     def discover(self) -> None:
         """Subscribe to topics that appeared in the graph since the last look."""
@@ -77,12 +98,44 @@ class Recorder(Node):
             if name == topics.EVENTS and not self._others_matched():
                 continue
             self._subscribe(name, types[0])
+        run = self.announcer.run
+        if run and self.announced != run and self._recording_events():
+            self.announced = run
+            self.announcer.announce()
+            log.info("recording every topic of run %016x: announced", run)
+
+    def run_topics(self) -> set[str] | None:
+        """The topics the arena and its run's controllers announced (None: not all known yet)."""
+        arena = self.announcer.arena
+        if arena is None:
+            return None
+        ours = [m for m in self.controllers.values() if m.run == arena.run and not m.leaving]
+        if not {int(r) for r in arena.robot_ids} <= {int(r) for m in ours for r in m.robot_ids}:
+            return None
+        return {*arena.publishes, *(name for m in ours for name in m.publishes)}
 
     def _others_matched(self) -> bool:
-        others = self.expected - {topics.EVENTS}
+        expected = self.run_topics()
+        if expected is None:
+            return not self.robots  # told the run's size: wait for its arena
+        others = expected - {topics.EVENTS}
         if not others <= self.connections.keys():
             return False
         return all(self.count_publishers(name) > 0 for name in others)
+
+    def _recording_events(self) -> bool:
+        sub = self.subscriptions_by_topic.get(topics.EVENTS)
+        return sub is not None and sub.get_publisher_count() > 0
+
+    def settings_hashes(self) -> str:
+        """`provenance.settings_hash` of the announced world and robot settings ('' unknown)."""
+        arena = self.announcer.arena
+        if arena is None or not arena.settings:
+            return ""
+        world = json.loads(arena.settings)
+        robots = {m.settings for m in self.controllers.values() if m.settings}
+        hashes = sorted({settings_hash_of(world, json.loads(robot)) for robot in robots})
+        return ",".join(hashes)
 
     def _subscribe(self, name: str, msgtype: str) -> None:
         self.types.ensure(msgtype)
@@ -105,7 +158,7 @@ class Recorder(Node):
             typestore=self.types.store,
             offered_qos_profiles=[bag_qos(p) for p in offered],
         )
-        self.create_subscription(
+        self.subscriptions_by_topic[name] = self.create_subscription(
             message_class(msgtype),
             name,
             lambda data, topic=name: self._write(topic, data),
@@ -147,6 +200,9 @@ def main(args: list[str] | None = None) -> None:
         runtime.spin(executor, stop)
     finally:
         node.closed = True
+        node.announcer.leave()  # stopped on purpose: the arena need not stop the run
+        if hashes := node.settings_hashes():
+            writer.set_custom_data("swarm_rl.settings_hash", hashes)
         writer.close()
         total = sum(node.counts.values())
         log.info(

@@ -1,0 +1,60 @@
+"""The handshake's bookkeeping (`sim_world.ros.roster`), without DDS."""
+
+from __future__ import annotations
+
+from swarm_msgs.msg import Announce
+
+from sim_world.ros.roster import Roster
+
+RUN = 0xABC
+
+
+def _controller(robot: int, sender: int, run: int = RUN, **given) -> Announce:
+    fields = dict(
+        role=Announce.ROLE_CONTROLLER,
+        protocol=Announce.PROTOCOL_VERSION,
+        robot_ids=[robot],
+        sender=sender,
+        run=run,
+        node=f"/robot_{robot}/controller",
+    )
+    return Announce(**(fields | given))  # fmt: skip
+
+
+def test_only_announcements_of_the_run_count_and_two_senders_for_one_robot_are_named() -> None:
+    roster = Roster(robots=2, run=RUN)
+    assert roster.offer(_controller(0, 5, run=0), Announce.ROLE_CONTROLLER) == ("", None)
+    assert roster.missing() == [0, 1]
+    roster.offer(_controller(0, 5), Announce.ROLE_CONTROLLER)
+    roster.offer(_controller(1, 6), Announce.ROLE_CONTROLLER)
+    assert roster.missing() == [] and roster.duplicate_error() == ""
+    roster.offer(_controller(1, 7), Announce.ROLE_CONTROLLER)
+    error = roster.duplicate_error()
+    assert error.startswith("more than one controller announced itself for robots 1 (")
+    assert "sender 6" in error and "sender 7" in error
+
+
+def test_bad_announcements_are_refused_whatever_their_run() -> None:
+    roster = Roster(robots=2, run=RUN)
+    cases = {
+        "speaks handshake protocol 9, this arena 1": _controller(0, 5, run=1, protocol=9),
+        "announced sender 0": _controller(0, 0),
+        "announced itself as recorder on the controllers' topic":
+            _controller(0, 8, role=Announce.ROLE_RECORDER),
+        "announced robots 4; this world has robots 0-1": _controller(4, 9),
+    }  # fmt: skip
+    for expected, msg in cases.items():
+        problem, member = roster.offer(msg, Announce.ROLE_CONTROLLER)
+        assert expected in problem and member is None, problem
+    assert roster.missing() == [0, 1] and 5 in roster.refused and 9 in roster.refused
+
+
+def test_a_recorder_that_leaves_is_withdrawn() -> None:
+    roster = Roster(robots=1, run=RUN)
+    recorder = Announce(role=Announce.ROLE_RECORDER, protocol=Announce.PROTOCOL_VERSION,
+                        sender=3, run=RUN, node="/recorder")  # fmt: skip
+    roster.offer(recorder, Announce.ROLE_RECORDER)
+    assert list(roster.recorders) == [3]
+    recorder.leaving = True
+    roster.offer(recorder, Announce.ROLE_RECORDER)
+    assert roster.recorders == {} and list(roster.left) == [3]
