@@ -45,6 +45,7 @@ from sim_world.ros import lifeline
 from swarm_rl.ros import processes
 
 GRACE = 10.0  # wall seconds a node gets to stop after SIGINT
+RECORDER_LOST_STATUS = 3  # the arena's exit status when the recorder died (sim_world.ros.arena)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -233,7 +234,13 @@ def run(options: argparse.Namespace) -> int:
     if signals.refused:
         print(f"[swarm] {signals.refused}: {_last_line(logs / (signals.refused + '.log'))}")
         return 2
-    return group.exit_codes()["arena"]
+    code = group.exit_codes()["arena"]
+    if code == RECORDER_LOST_STATUS and not options.no_record:
+        print(f"[swarm] the recorder died during the run (exit {group.exit_codes()['recorder']}); "
+              f"the arena stopped the run (status {code}); read what it wrote with: python -m "
+              f"swarm_rl.bag recover {options.out / 'bag'} --out {options.out / 'recovered'}",
+              flush=True)  # fmt: skip
+    return code
 
 
 def report(options: argparse.Namespace) -> None:

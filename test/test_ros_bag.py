@@ -74,6 +74,13 @@ def test_bag_is_mcap_with_metadata_and_every_topic(bag: Path) -> None:
     # provenance: the code version that made the run (the checkout's commit here)
     version = info["custom_data"]["swarm_rl.code_version"]
     assert version.split("+")[0] == code_version().split("+")[0] and len(version) >= 12
+    # and the settings, hashed as results rows hash them (config_hash)
+    from sim_world import load_world_config
+    from swarm_rl.config import load_robot_config
+    from swarm_rl.experiments.provenance import settings_hash
+
+    expected_hash = settings_hash(load_world_config(None, "arena1"), load_robot_config())
+    assert info["custom_data"]["swarm_rl.settings_hash"] == expected_hash
 
 
 def test_type_hashes_equal_the_ones_ros_generated(bag: Path) -> None:
