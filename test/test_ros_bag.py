@@ -102,8 +102,10 @@ def test_every_message_deserialises_with_rosbags(bag: Path) -> None:
             msg = reader.deserialize(raw, connection.msgtype)
             assert msg.__msgtype__ == connection.msgtype
             counted[connection.topic] = counted.get(connection.topic, 0) + 1
+    # a topic may have no message yet (a robot that began no stage in 2 s)
+    topics = _metadata(bag)["topics_with_message_count"]
     listed = {t["topic_metadata"]["name"]: t["message_count"]
-              for t in _metadata(bag)["topics_with_message_count"]}  # fmt: skip
+              for t in topics if t["message_count"]}  # fmt: skip
     assert counted == listed
 
 
@@ -122,8 +124,10 @@ def test_every_message_deserialises_with_mcap_ros2(bag: Path) -> None:
             counted[channel.topic] = counted.get(channel.topic, 0) + 1
             if channel.topic.endswith("/observation") or channel.topic == "/world/events":
                 ticks.setdefault(channel.topic, []).append(decoded.tick)
+    # a topic may have no message yet (a robot that began no stage in 2 s)
+    topics = _metadata(bag)["topics_with_message_count"]
     listed = {t["topic_metadata"]["name"]: t["message_count"]
-              for t in _metadata(bag)["topics_with_message_count"]}  # fmt: skip
+              for t in topics if t["message_count"]}  # fmt: skip
     assert counted == listed
     # Recorded from tick 0 on, none lost, in order:
     for topic, seen in ticks.items():
@@ -217,7 +221,7 @@ def test_offered_qos_is_recorded_for_topics_seen_before_their_publisher(tmp_path
     topics = info["rosbag2_bagfile_information"]["topics_with_message_count"]
     empty = [t["topic_metadata"]["name"] for t in topics if not t["topic_metadata"][
         "offered_qos_profiles"]]  # fmt: skip
-    assert len(topics) == 7 and empty == [], empty
+    assert len(topics) == 10 and empty == [], empty  # 7, and the handshake's 3 (/swarm/...)
 
 
 def test_a_recorders_bag_cut_off_mid_write_is_recovered(bag: Path, tmp_path: Path) -> None:

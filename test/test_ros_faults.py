@@ -239,7 +239,11 @@ def test_duplicate_robot_id_is_refused(group: Group, tmp_path: Path) -> None:
     group.start("arena", _argv(ARENA, "--robots", "1"))
     assert group.wait("arena", timeout=120) == 2
     log = (tmp_path / "arena.log").read_text()
-    assert "more than one controller announced itself for robots 0" in log, log
+    # refused at start-up when both announcements came in before tick 0, else
+    # by their commands at once (docs/ros.md, "Start-up: the handshake")
+    refused = ("more than one controller announced itself for robots 0", "more than one "
+               "controller publishes commands for robots 0")  # fmt: skip
+    assert any(line in log for line in refused), log
 
 
 def test_sigterm_stops_a_controller_cleanly(group: Group, tmp_path: Path) -> None:
