@@ -75,7 +75,9 @@ def test_graph_lookalikes_are_no_controllers_and_no_recorder(group: Group, tmp_p
     try:
         node = Node("lookalike")
         node.create_publisher(String, "/robot_0/command", topics.LOCKSTEP)
-        node.create_subscription(RobotObservation, "/robot_0/observation", print, topics.LOCKSTEP)
+        for _ in range(2):  # as many readers as a controller and a recorder
+            node.create_subscription(RobotObservation, "/robot_0/observation", print,
+                                     topics.LOCKSTEP)  # fmt: skip
         node.create_subscription(WorldEvents, topics.EVENTS, print, topics.LOCKSTEP)
         group.start("arena", _argv(
             ARENA, "--robots", "1", "--duration", "2", "--ros-args",
