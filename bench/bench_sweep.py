@@ -21,18 +21,18 @@ from pathlib import Path
 import numpy as np
 from machine_info import describe
 
+from swarm_rl import registry
 from swarm_rl.experiments.protocol import run_task
 from swarm_rl.experiments.schema import load_experiment
 from swarm_rl.experiments.sweep import RunSpec, Task, expand
 
 ROOT = Path(__file__).resolve().parent.parent
-LEARNERS = ("modular", "r_learning", "q_learning_ct", "r_learning_algorithmic")
 TARGET = 300_000
 
 
 def measure(method: str, robots: int, worlds: int, minutes: float) -> float:
     """Robot-steps per second of one work item of `worlds` worlds, learning on."""
-    actions = "algorithmic" if method == "r_learning_algorithmic" else "vectorial"
+    actions = registry.get(method).action_space
     runs = tuple(
         RunSpec(
             arena="arena1",
@@ -76,7 +76,7 @@ def main() -> None:
     measure("modular", 4, 1, 0.1)
     print(f"warm-up (kernels loaded or compiled): {time.perf_counter() - start:.1f} s")
     at36 = {}
-    for method in LEARNERS:
+    for method in registry.learning_names():
         at36[method] = measure(method, 36, args.worlds, args.minutes)
         print(f"  36 robots  {method:24s} {at36[method]:>10,.0f} robot-steps/s per core")
     by_robots = {36: at36["modular"]}

@@ -143,7 +143,8 @@ class FieldInfo:
 
 
 def fields(config: Config, prefix: str = "") -> Iterator[FieldInfo]:
-    """Every leaf setting of `config`, depth first, in declaration order."""
+    """Every leaf setting of `config`, depth first, in declaration order (then its extra
+    sections, in order)."""
     for name, info in type(config).model_fields.items():
         value = getattr(config, name)
         key = f"{prefix}{name}"
@@ -152,6 +153,10 @@ def fields(config: Config, prefix: str = "") -> Iterator[FieldInfo]:
         else:
             description = (info.description or "").strip()
             yield FieldInfo(key, info.annotation, value, description, tuple(info.metadata))
+    # sections a model admits beyond its declared fields (the robot's method sections)
+    for name, value in (config.model_extra or {}).items():
+        if isinstance(value, Config):
+            yield from fields(value, f"{prefix}{name}.")
 
 
 def with_overrides(

@@ -10,9 +10,13 @@ Public API (docs/architecture.md, "Robot core API"):
 - `RobotConfig`, `load_robot_config` (config/robot.yaml).
 - `Decisions`, `DecisionRecord`, `StageCounters`: what the core reports.
 - `LearnerStateError`: an unusable learner state file.
+- `METHODS`: the registered methods' names (`swarm_rl.registry`, docs/methods.md).
 """
 
-from swarm_rl.config import METHODS, RobotConfig, load_robot_config
+from typing import Any
+
+from swarm_rl import registry
+from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.persistence import LearnerStateError
 from swarm_rl.records import DecisionRecord, Decisions, StageCounters
 from swarm_rl.robot import ArenaGeometry, RobotBatch
@@ -27,4 +31,11 @@ __all__ = [
     "RobotConfig",
     "StageCounters",
     "load_robot_config",
+    "registry",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "METHODS":
+        return registry.names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -9,14 +9,16 @@ only in keys ending in ``_deg``; everything else is SI.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
-from pydantic import Field
+from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
+from pydantic_core import InitErrorDetails
 
 from sim_world.configio import Config, load, packaged_config
 
+from . import registry
+
 __all__ = [
-    "METHODS",
     "AvoidanceConfig",
     "CouncilConfig",
     "ForagingConfig",
@@ -30,17 +32,12 @@ __all__ = [
     "load_robot_config",
 ]
 
-METHODS = (
-    "random",
-    "dynamic_window",
-    "modular",
-    "r_learning",
-    "q_learning_ct",
-    "r_learning_algorithmic",
-)
-MethodName = Literal[
-    "random", "dynamic_window", "modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"
-]
+
+def __getattr__(name: str) -> Any:
+    # METHODS follows the registry, which fills itself on first use (not at import)
+    if name == "METHODS":
+        return registry.names()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class ForagingConfig(Config):
@@ -88,10 +85,16 @@ class AvoidanceConfig(Config):
 class MethodConfig(Config):
     """Which collision-avoidance method runs, on which state representation."""
 
-    name: MethodName = "modular"
-    """random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic."""
+    name: str = "modular"
+    """A registered method (swarm_rl.registry): random, dynamic_window, modular, r_learning,
+    q_learning_ct, r_learning_algorithmic, or one registered through an entry point."""
     state: Literal["binary", "extended"] = "binary"
     """Per-sensor states of the modular method: binary (2) or extended (9)."""
+
+    @field_validator("name")
+    @classmethod
+    def _registered(cls, name: str) -> str:
+        return registry.check_name(name)
 
 
 class RewardConfig(Config):
@@ -158,7 +161,16 @@ class QLearningCTConfig(Config):
 
 
 class RobotConfig(Config):
-    """Everything the robot core needs besides the arena geometry."""
+    """Everything the robot core needs besides the arena geometry.
+
+    Besides the four sections shared by every method, it holds one section per
+    section a registered method declares (`swarm_rl.registry.sections`: ``ucb``
+    and ``council`` of modular, ``r_learning``, ``q_learning_ct``, and those of
+    methods registered from outside), validated by the method's own class and
+    defaulted when absent; any other key is an error.
+    """
+
+    model_config = ConfigDict(**(Config.model_config | {"extra": "allow"}))
 
     foraging: ForagingConfig = ForagingConfig()
     """The foraging state machine."""
@@ -168,14 +180,39 @@ class RobotConfig(Config):
     """The collision-avoidance method."""
     reward: RewardConfig = RewardConfig()
     """The stage reward."""
-    ucb: UCBConfig = UCBConfig()
-    """Continuous-time UCB1 (modular)."""
-    council: CouncilConfig = CouncilConfig()
-    """The council (modular)."""
-    r_learning: RLearningConfig = RLearningConfig()
-    """R-learning (r_learning, r_learning_algorithmic)."""
-    q_learning_ct: QLearningCTConfig = QLearningCTConfig()
-    """Continuous-time Q-learning (q_learning_ct)."""
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _method_sections(cls, data: Any, handler: Any) -> RobotConfig:
+        if not isinstance(data, dict):
+            return handler(data)
+        known = registry.sections()
+        errors: list[InitErrorDetails] = []
+        core = {key: value for key, value in data.items() if key in cls.model_fields}
+        for key, value in data.items():
+            if key not in cls.model_fields and key not in known:
+                errors.append(InitErrorDetails(type="extra_forbidden", loc=(key,), input=value))
+        sections = {}
+        for key, section in known.items():
+            value = data.get(key, {})
+            try:
+                given = isinstance(value, section)
+                sections[key] = value if given else section.model_validate(value)
+            except ValidationError as error:
+                errors += [_located(key, detail) for detail in error.errors()]
+        if errors:
+            raise ValidationError.from_exception_data(cls.__name__, errors)
+        return handler(core | sections)
+
+
+def _located(section: str, detail: Any) -> InitErrorDetails:
+    """A section's validation error, its location under the section's key."""
+    located = InitErrorDetails(
+        type=detail["type"], loc=(section, *detail["loc"]), input=detail["input"]
+    )
+    if "ctx" in detail:
+        located["ctx"] = detail["ctx"]
+    return located
 
 
 def default_config_path() -> Path:

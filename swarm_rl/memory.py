@@ -5,9 +5,10 @@ the number of stored states, the table entries, the bytes this
 implementation keeps per robot (float64 values, int64 counts) and the bytes
 of a compact embedded layout (4-byte values, 2-byte counts), then what
 fraction of each robot's RAM in the paper's Table 1 the compact layout
-needs. The shapes come from the learners' own `table_shapes`, so the figures
-follow the code; the 9^8-state full extended learners are computed from the
-same shapes without being allocated.
+needs. Every registered method's `layouts()` gives the shapes, from its
+learners' own `table_shapes`, so the figures follow the code; the 9^8-state
+full extended learners are computed from the same shapes without being
+allocated.
 """
 
 from __future__ import annotations
@@ -17,9 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import UCBConfig
-from .learners import CTUCB1, QLearningCT, RLearning
-from .states import SENSORS
+from . import registry
 
 # The paper's Table 1: robot -> RAM, bytes (Arduino Robot: 2.5 KB per board).
 TABLE_1_RAM = {
@@ -62,22 +61,13 @@ def _row(method: str, state: str, states: int, shapes: dict, implemented: bool) 
 
 
 def rows() -> list[MemoryRow]:
-    """The accounting for every method and state representation."""
-    out = [
-        MemoryRow("random", "none", 0, 0, 0, 0, True),
-        MemoryRow("dynamic_window", "none", 0, 0, 0, 0, True),
-    ]
-    for state, per in (("binary", 2), ("extended", 9)):
-        shapes = CTUCB1.table_shapes(1, SENSORS, per, 8, UCBConfig().bonus_scale)
-        out.append(_row("modular", state, SENSORS * per, shapes, True))
-    for name, shapes in (
-        ("r_learning", RLearning.table_shapes),
-        ("q_learning_ct", QLearningCT.table_shapes),
-    ):
-        for state, count in (("binary", 2**SENSORS), ("extended", 9**SENSORS)):
-            out.append(_row(name, state, count, shapes(1, count, 8), state == "binary"))
-    algorithmic = RLearning.table_shapes(1, 2**SENSORS, 3)
-    out.append(_row("r_learning_algorithmic", "binary", 2**SENSORS, algorithmic, True))
+    """The accounting for every registered method and state representation
+    (a method without a learner: one row, state "none")."""
+    out = []
+    for method in registry.methods():
+        for state, layout in method.layouts().items():
+            shown = state if method.learns else "none"
+            out.append(_row(method.name, shown, layout.states, layout.shapes, layout.implemented))
     return out
 
 

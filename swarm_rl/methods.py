@@ -1,5 +1,9 @@
 """The collision-avoidance methods: random, dynamic window, modular, and the full-state learners.
 
+Each method class declares itself (name, label, learns, action space, state
+representation, memory layout, configuration sections) in its class
+attributes; `swarm_rl.registry` lists them (docs/methods.md: adding one).
+
 A method is called only for the robots whose stage begins this tick
 (`StageInput`, rows M), so its cost is paid per stage, not per tick. It
 returns a `Choice`; when the next stage begins it receives the finished
@@ -12,15 +16,21 @@ sample or Aggression's coin.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from . import actions, council, rewards
-from .config import RobotConfig
+from . import actions, council, registry, rewards
+from .config import CouncilConfig, QLearningCTConfig, RLearningConfig, UCBConfig
 from .learners import CTUCB1, QLearningCT, RLearning
 from .learners.common import offsets_from_uniform
 from .states import FULL_STATES, SENSORS, STATES_PER_SENSOR
+
+if TYPE_CHECKING:
+    from sim_world.configio import Config
+
+    from .config import RobotConfig
 
 UNIFORMS = 4
 _SHIFTS = 3 * np.arange(SENSORS)  # 8 tie-break offsets of 3 bits each from one draw
@@ -94,14 +104,45 @@ class Transition:
     next_full_state: np.ndarray
 
 
-class Method:
-    """Base of the methods: no learner, no state."""
+@dataclass(frozen=True)
+class Layout:
+    """A method's learner state per robot under one ``method.state`` setting."""
 
-    name = ""
-    action_space = "vectorial"
-    actions = actions.VECTORIAL_ACTIONS
-    per_sensor = False
-    uses_surroundings = False
+    states: int
+    """Stored states over all of the robot's learners (0: no learner)."""
+    shapes: dict = field(default_factory=dict)
+    """Table name -> (shape with a first axis of 1 robot, numpy dtype), as `learner_arrays`."""
+    implemented: bool = True
+    """False for a layout that is counted in the memory table but never run (too large)."""
+
+
+class Method:
+    """Base of the methods: no learner, no state.
+
+    The class attributes are the method's declaration, read by `swarm_rl.registry`.
+    """
+
+    name: ClassVar[str] = ""
+    """The method's key: ``method.name`` in robot.yaml, ``methods:`` in experiment files."""
+    label: ClassVar[str] = ""
+    """Its name in tables and figures."""
+    learns: ClassVar[bool] = False
+    """Whether it has a learner (experiments give it a learning phase)."""
+    action_space: ClassVar[str] = "vectorial"
+    """vectorial (the 8 headings) or algorithmic (Repel, Dynamic Window, Aggression)."""
+    actions: ClassVar[int] = actions.VECTORIAL_ACTIONS
+    per_sensor: ClassVar[bool] = False
+    """One learner per sensor (the council fuses their heading votes: vectorial only)."""
+    uses_surroundings: ClassVar[bool] = False
+    state_name: ClassVar[str | None] = "none"
+    """The state representation saved in learner files; None: the ``method.state`` setting."""
+    sections: ClassVar[dict[str, type[Config]]] = {}
+    """Robot-configuration sections this method reads, and their classes."""
+
+    @classmethod
+    def layouts(cls) -> dict[str, Layout]:
+        """Learner state per robot for each ``method.state`` setting the method knows."""
+        return {"binary": Layout(0)}
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
         self.config = config
@@ -123,6 +164,7 @@ class RandomMethod(Method):
     """A uniformly random heading of the 8."""
 
     name = "random"
+    label = "Random"
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         m = len(stage.rows)
@@ -136,6 +178,7 @@ class DynamicWindowMethod(Method):
     """The free sector closest to the current heading (no learning)."""
 
     name = "dynamic_window"
+    label = "Dynamic window"
     uses_surroundings = True
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
@@ -152,7 +195,21 @@ class ModularMethod(Method):
     """The paper's method: one CT-UCB1 learner per sensor, fused by the council."""
 
     name = "modular"
+    label = "Modular"
+    learns = True
     per_sensor = True
+    state_name = None
+    sections: ClassVar[dict[str, type[Config]]] = {"ucb": UCBConfig, "council": CouncilConfig}
+
+    @classmethod
+    def layouts(cls) -> dict[str, Layout]:
+        return {
+            state: Layout(
+                SENSORS * per,
+                CTUCB1.table_shapes(1, SENSORS, per, cls.actions, UCBConfig().bonus_scale),
+            )
+            for state, per in STATES_PER_SENSOR.items()
+        }
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
         super().__init__(config, robots)
@@ -202,7 +259,21 @@ class ModularMethod(Method):
 class _FullStateMethod(Method):
     """Shared by the learners over the 256 full boolean states."""
 
+    learns = True
+    state_name = "full"
     epsilon = 0.0
+
+    @classmethod
+    def layouts(cls) -> dict[str, Layout]:
+        # the full extended state (9^8 states) is counted, never allocated
+        return {
+            state: Layout(count, cls._table_shapes(count), state == "binary")
+            for state, count in (("binary", FULL_STATES), ("extended", 9**SENSORS))
+        }
+
+    @classmethod
+    def _table_shapes(cls, states: int) -> dict:
+        raise NotImplementedError
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
         return self.learner.arrays()
@@ -216,6 +287,12 @@ class RLearningMethod(_FullStateMethod):
     """R-learning over 256 states choosing among the 8 headings."""
 
     name = "r_learning"
+    label = "R-learning"
+    sections: ClassVar[dict[str, type[Config]]] = {"r_learning": RLearningConfig}
+
+    @classmethod
+    def _table_shapes(cls, states: int) -> dict:
+        return RLearning.table_shapes(1, states, cls.actions)
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
         super().__init__(config, robots)
@@ -244,6 +321,12 @@ class QLearningCTMethod(_FullStateMethod):
     """Continuous-time Q-learning over 256 states choosing among the 8 headings."""
 
     name = "q_learning_ct"
+    label = "CT Q-learning"
+    sections: ClassVar[dict[str, type[Config]]] = {"q_learning_ct": QLearningCTConfig}
+
+    @classmethod
+    def _table_shapes(cls, states: int) -> dict:
+        return QLearningCT.table_shapes(1, states, cls.actions)
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
         super().__init__(config, robots)
@@ -270,9 +353,14 @@ class RLearningAlgorithmicMethod(RLearningMethod):
     """R-learning over 256 states choosing among Repel, Dynamic Window and Aggression."""
 
     name = "r_learning_algorithmic"
+    label = "R-learning (algorithmic)"
     action_space = "algorithmic"
     uses_surroundings = True
     actions = len(actions.ALGORITHMS)
+
+    @classmethod
+    def layouts(cls) -> dict[str, Layout]:
+        return {"binary": Layout(FULL_STATES, cls._table_shapes(FULL_STATES))}
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         action, greedy, dist = self._choose(stage, learning)
@@ -290,24 +378,18 @@ class RLearningAlgorithmicMethod(RLearningMethod):
         return Choice(action, heading, dist, greedy)
 
 
-METHOD_CLASSES: dict[str, type[Method]] = {
-    cls.name: cls
-    for cls in (
-        RandomMethod,
-        DynamicWindowMethod,
-        ModularMethod,
-        RLearningMethod,
-        QLearningCTMethod,
-        RLearningAlgorithmicMethod,
-    )
-}
-
-
 def make_method(config: RobotConfig, robots: int) -> Method:
     """The configured method for a batch of `robots`."""
-    if config.method.state == "extended" and config.method.name != "modular":
+    cls = registry.get(config.method.name)
+    state = config.method.state
+    layout = cls.layouts().get(state)
+    if layout is None or not layout.implemented:
+        runs = [m.name for m in registry.methods() if state in m.layouts()]
+        runs = [m for m in runs if registry.get(m).layouts()[state].implemented]
+        only = " or ".join(runs) or "no"
+        note = f" (a {state} layout would need {layout.states:,} states)" if layout else ""
         raise ValueError(
-            f"method.state 'extended' is only for the modular method, not {config.method.name!r}"
-            " (a full extended state would need 9^8 = 43,046,721 states)"
+            f"method.state {state!r} is only for the {only} method{'s' if len(runs) > 1 else ''},"
+            f" not {config.method.name!r}{note}"
         )
-    return METHOD_CLASSES[config.method.name](config, robots)
+    return cls(config, robots)

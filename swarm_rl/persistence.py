@@ -46,13 +46,8 @@ class LearnerStateError(ValueError):
 
 
 def state_representation(batch: RobotBatch) -> str:
-    """The state representation name stored in the header."""
-    name = batch.config.method.name
-    if name == "modular":
-        return batch.config.method.state
-    if name in ("random", "dynamic_window"):
-        return "none"
-    return "full"
+    """The state representation name stored in the header (the method's `state_name`)."""
+    return batch.method.state_name or batch.config.method.state
 
 
 def _describe(arrays: dict[str, np.ndarray]) -> dict:

@@ -133,7 +133,7 @@ class RobotBatch:
         self._wander_turn = np.radians(fc.wander_max_turn_deg)
         self._wall_spread = np.radians(fc.wall_spread_deg)
         self._w_max = fc.max_angular_speed
-        self._extended = config.method.name == "modular" and config.method.state == "extended"
+        self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
 
     @classmethod

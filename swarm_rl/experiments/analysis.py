@@ -12,11 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from swarm_rl import registry
 from swarm_rl.experiments.schema import Experiment, Reading
 from swarm_rl.experiments.sweep import Line, expand, lines_of, runs_of_line
 
 __all__ = [
-    "METHOD_NAMES",
     "Point",
     "all_lines",
     "convergence_hours",
@@ -29,14 +29,6 @@ __all__ = [
     "point",
 ]
 
-METHOD_NAMES = {
-    "modular": "Modular",
-    "random": "Random",
-    "dynamic_window": "Dynamic window",
-    "r_learning": "R-learning",
-    "q_learning_ct": "CT Q-learning",
-    "r_learning_algorithmic": "R-learning (algorithmic)",
-}
 REWARD_NAMES = {"delta": "Δ reward", "omega": "Ω reward", "ei": "EI reward"}
 
 
@@ -125,11 +117,11 @@ def all_lines(experiment: Experiment) -> list[Line]:
 
 def label_of(line: Line, with_reward: bool = False, with_actions: bool = False) -> str:
     """A legend label: the method's name, with reward / actions / variant if asked."""
-    parts = [METHOD_NAMES.get(line.method, line.method)]
+    parts = [registry.label(line.method)]
     extras = []
     if with_reward and line.learns:
         extras.append(REWARD_NAMES.get(line.reward, line.reward))
-    if with_actions and line.learns and line.method != "r_learning_algorithmic":
+    if with_actions and line.learns and registry.get(line.method).action_space == "vectorial":
         extras.append(f"{line.actions} actions")
     if line.variant:
         extras.append(line.variant)

@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from itertools import combinations
 
-from swarm_rl.experiments.analysis import METHOD_NAMES
+from swarm_rl import registry
 from swarm_rl.experiments.schema import Experiment, Reading
 from swarm_rl.experiments.stats import ALPHA, MARGIN, greater
 from swarm_rl.experiments.verdicts import (
@@ -68,7 +68,7 @@ def claim1(data: Data) -> ClaimResult:
         data, "arena1", [n for n in counts if n in spreads], status,
         lambda n: [f"{100 * spreads[n]:.0f} %", worst(p_for, checks, str(n))],
     )  # fmt: skip
-    header = ["robots", *(METHOD_NAMES[m] for m in HEAD_TO_HEAD), "spread", "max p", "point"]
+    header = ["robots", *(registry.label(m) for m in HEAD_TO_HEAD), "spread", "max p", "point"]
     return ClaimResult(
         1,
         "Arena 1, up to 12 robots: all methods about the same.",
@@ -97,7 +97,7 @@ def claim2(data: Data) -> ClaimResult:
         data, "arena1", list(gaps), status,
         lambda n: [f"{gaps[n]:+.1f}", worst(p_for, checks, str(n))],
     )  # fmt: skip
-    header = ["robots", *(METHOD_NAMES[m] for m in HEAD_TO_HEAD), "R - best", "max p", "point"]
+    header = ["robots", *(registry.label(m) for m in HEAD_TO_HEAD), "R - best", "max p", "point"]
     return ClaimResult(
         2,
         "Arena 1, 28 robots and more: R-learning ahead.",
@@ -168,7 +168,9 @@ def _ahead_test(point, a, b, _reference) -> Check:
 
 
 def claim4(data: Data) -> ClaimResult:
-    pairs = [(METHOD_NAMES[m], data.get(m, "arena1"), data.get(m, "arena2")) for m in HEAD_TO_HEAD]
+    pairs = [
+        (registry.label(m), data.get(m, "arena1"), data.get(m, "arena2")) for m in HEAD_TO_HEAD
+    ]
     checks, found = _pairwise(data, pairs, _ahead_test, lambda a, b: 0.0)
     verdict, status, p_for = judge(checks)
     ratios = _range(found, ratio=True)
@@ -204,7 +206,7 @@ def _parts(number, claim, rule, parts) -> ClaimResult:
 
 def claim5(data: Data) -> ClaimResult:
     easier = [
-        (METHOD_NAMES[m], data.get(m, "arena3"), data.get(m, "arena1")) for m in HEAD_TO_HEAD
+        (registry.label(m), data.get(m, "arena3"), data.get(m, "arena1")) for m in HEAD_TO_HEAD
     ]
     m3, r3, d3 = (data.get(m, "arena3") for m in ("modular", "random", "dynamic_window"))
     parts = [

@@ -10,7 +10,7 @@ records its learner's arrays), as a cross-check.
 from __future__ import annotations
 
 from swarm_rl import memory as core
-from swarm_rl.experiments.analysis import METHOD_NAMES
+from swarm_rl import registry
 
 __all__ = ["ROBOT_RAM_BYTES", "fits", "memory_rows"]
 
@@ -44,7 +44,7 @@ def memory_rows(experiment, rows: dict) -> list[dict]:
             continue
         table.append(
             {
-                "Method": METHOD_NAMES.get(entry.method, entry.method)
+                "Method": registry.label(entry.method)
                 + ("" if entry.implemented else " (counted, not run)"),
                 "States": entry.state,
                 "States stored": f"{entry.states:,}",

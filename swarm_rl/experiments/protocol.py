@@ -50,7 +50,6 @@ from swarm_rl.experiments.provenance import settings_hash
 from swarm_rl.experiments.sweep import RunSpec, Task
 from swarm_rl.persistence import runtime_copy
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.states import FULL_STATES, SENSORS, STATES_PER_SENSOR
 
 __all__ = ["learner_memory", "robot_config", "run_task", "world_config"]
 
@@ -84,9 +83,7 @@ def learner_memory(robots: RobotBatch) -> tuple[int, int]:
     if not arrays:
         return 0, 0
     size = sum(int(array[0].nbytes) for array in arrays.values())
-    method = robots.config.method
-    per_sensor = SENSORS * STATES_PER_SENSOR.get(method.state, 0)
-    return (per_sensor if method.name == "modular" else FULL_STATES), size
+    return type(robots.method).layouts()[robots.config.method.state].states, size
 
 
 class Swarms:

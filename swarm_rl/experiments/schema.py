@@ -14,17 +14,16 @@ an out-of-range value is a `ConfigError` naming the file and the dotted key.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import AfterValidator, Field, field_validator, model_validator
 
 from sim_world.configio import Config, ConfigError, load
+from swarm_rl import registry
 
 __all__ = [
     "ACTIONS",
     "DEFAULT_READING",
-    "LEARNING_METHODS",
-    "METHODS",
     "REWARDS",
     "Comparison",
     "Execution",
@@ -37,19 +36,25 @@ __all__ = [
     "load_experiment",
 ]
 
-Method = Literal[
-    "random", "dynamic_window", "modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"
-]
+Method = Annotated[str, AfterValidator(registry.check_name)]
+"""A registered method's name (`swarm_rl.registry`)."""
 Reward = Literal["delta", "omega", "ei"]
 Actions = Literal["vectorial", "algorithmic"]
 Arena = Literal["arena1", "arena2", "arena3"]
 Scalar = bool | int | float | str
 
-METHODS: tuple[str, ...] = Method.__args__
 REWARDS: tuple[str, ...] = Reward.__args__
 ACTIONS: tuple[str, ...] = Actions.__args__
-LEARNING_METHODS = frozenset({"modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"})
-"""Methods with a learning phase; the others run the evaluation phase only."""
+
+
+def __getattr__(name: str) -> Any:
+    # METHODS and LEARNING_METHODS (methods with a learning phase; the others run the
+    # evaluation phase only) follow the registry
+    if name == "METHODS":
+        return registry.names()
+    if name == "LEARNING_METHODS":
+        return frozenset(registry.learning_names())
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 class Seeds(Config):
@@ -251,9 +256,10 @@ def load_experiment(path: str | Path) -> Experiment:
     """Load and validate an experiment file; errors name the file and the key."""
     experiment = load(Experiment, path)
     for index, comparison in enumerate(experiment.comparisons):
-        if "modular" in comparison.methods and "algorithmic" in comparison.actions:
+        fused = [m for m in comparison.methods if registry.get(m).per_sensor]
+        if fused and "algorithmic" in comparison.actions:
             raise ConfigError(
-                f"{path}: comparisons.{index}.actions: the modular method needs vectorial "
+                f"{path}: comparisons.{index}.actions: the {fused[0]} method needs vectorial "
                 "actions (the council fuses headings; algorithms cannot be fused)"
             )
     return experiment

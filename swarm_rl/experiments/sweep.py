@@ -18,7 +18,8 @@ import json
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field, replace
 
-from swarm_rl.experiments.schema import LEARNING_METHODS, Comparison, Experiment, Reading
+from swarm_rl import registry
+from swarm_rl.experiments.schema import Comparison, Experiment, Reading
 
 __all__ = ["Line", "RunSpec", "Task", "expand", "lines_of", "make_tasks", "runs_of_line"]
 
@@ -53,7 +54,7 @@ class RunSpec:
     @property
     def learns(self) -> bool:
         """Whether this run has a learning phase."""
-        return self.method in LEARNING_METHODS
+        return registry.get(self.method).learns
 
     @property
     def run_id(self) -> str:
@@ -155,7 +156,7 @@ class Line:
     @property
     def learns(self) -> bool:
         """Whether the line's method has a learning phase."""
-        return self.method in LEARNING_METHODS
+        return registry.get(self.method).learns
 
 
 def _pairs(*mappings: dict[str, object]) -> tuple[tuple[str, object], ...]:
@@ -169,17 +170,18 @@ def lines_of(experiment: Experiment, comparison: Comparison) -> list[Line]:
     """The distinct lines of `comparison`: methods x rewards x actions x variants.
 
     Non-learning methods ignore the reward, the action space and the variants:
-    they give one line each, recorded with reward and actions "none".
-    `r_learning_algorithmic` always uses algorithmic actions.
+    they give one line each, recorded with reward and actions "none". A method
+    whose own action space is algorithmic (`r_learning_algorithmic`) always uses it.
     """
     seen: dict[Line, None] = {}
     for method in comparison.methods:
-        if method not in LEARNING_METHODS:
+        declared = registry.get(method)
+        if not declared.learns:
             seen[Line(comparison.name, method, NOT_APPLICABLE, NOT_APPLICABLE, "", ())] = None
             continue
         for reward in comparison.rewards:
             for actions in comparison.actions:
-                if method == "r_learning_algorithmic":
+                if declared.action_space == "algorithmic":
                     actions = "algorithmic"
                 for variant in comparison.variants:
                     robot = _pairs(experiment.robot, variant.robot)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from swarm_rl import registry
 from swarm_rl.experiments.analysis import Point, all_lines, line_points
 from swarm_rl.experiments.schema import Experiment, Reading
 from swarm_rl.experiments.stats import ALPHA, MARGIN, beyond, greater, holm, tost
@@ -119,9 +120,9 @@ class Data:
 
     def get(self, method: str, arena: str, reward: str = "delta") -> dict[int, Point]:
         """Points of a method (learning methods: `reward`, their own action space)."""
-        learns = method not in ("random", "dynamic_window")
-        actions = "algorithmic" if method == "r_learning_algorithmic" else "vectorial"
-        key = (method, reward, actions) if learns else (method, "none", "none")
+        declared = registry.get(method)
+        actions = declared.action_space
+        key = (method, reward, actions) if declared.learns else (method, "none", "none")
         line = self.lines.get(key)
         if line is None or arena not in self.experiment.sweep.arenas:
             return {}
