@@ -1,8 +1,9 @@
 """Hand-made observations for tests and examples (no world needed).
 
 `FakeObservation` has the attributes of `sim_world.types.Observation`; use
-`clear_observation` for a batch with nothing sensed and `sense` to put a
-robot or a wall in a sensor.
+`clear_observation` for a batch with nothing sensed, `sense` to put a robot
+or a wall in a sensor, `scripted_observation` for a seeded sequence with
+frequent collisions and `select_rows` for some robots of a batch.
 """
 
 from __future__ import annotations
@@ -65,3 +66,35 @@ def sense(
         obs.neighbour_heading[row, sensor] = np.nan
         obs.neighbour_state[row, sensor] = 0
     return obs
+
+
+def scripted_observation(tick: int, robots: int, seed: int = 1000) -> FakeObservation:
+    """Tick `tick` of a seeded sequence for `robots` rows, independent of any command.
+
+    Poses and carrying are random; about a third of the robots sense a robot in
+    the collision radius (random sensor, heading and LED), some a wall.
+    """
+    rng = np.random.default_rng(seed + tick)
+    obs = clear_observation(robots, tick)
+    obs.pose[:] = rng.uniform([0.1, 0.1, -np.pi], [1.1, 1.1, np.pi], obs.pose.shape)
+    obs.carrying[:] = rng.random(robots) < 0.4
+    for row in range(robots):
+        if rng.random() < 0.35:
+            sense(obs, row, int(rng.integers(SENSORS)), 0.02, heading=rng.uniform(-3, 3), led=2)
+        if rng.random() < 0.15:
+            sense(obs, row, int(rng.integers(SENSORS)), 0.02, kind=KIND_WALL)
+    return obs
+
+
+def select_rows(obs: FakeObservation, rows: list[int]) -> FakeObservation:
+    """The observation of the robots in `rows` only (copies)."""
+    return FakeObservation(
+        obs.tick,
+        obs.time,
+        obs.ranges[rows],
+        obs.kinds[rows],
+        obs.neighbour_heading[rows],
+        obs.neighbour_state[rows],
+        obs.pose[rows],
+        obs.carrying[rows],
+    )

@@ -1,16 +1,13 @@
-"""Memory accounting (`python -m swarm_rl.memory`) follows the learners' real tables."""
+"""Memory accounting (`python -m swarm_rl.memory`); that it follows each method's real tables:
+test_robot_methods_conformance.py."""
 
 from __future__ import annotations
 
 import subprocess
 import sys
 
-import pytest
-
-from sim_world.configio import with_overrides
-from swarm_rl import memory
-from swarm_rl.config import RobotConfig
-from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl import memory, registry
+from swarm_rl.robot import ArenaGeometry
 
 GEOMETRY = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
 
@@ -28,26 +25,6 @@ def test_state_counts_are_the_papers():
     assert not rows["r_learning", "extended"].implemented
 
 
-@pytest.mark.parametrize(
-    ("method", "state"),
-    [
-        ("modular", "binary"),
-        ("modular", "extended"),
-        ("r_learning", "binary"),
-        ("q_learning_ct", "binary"),
-        ("r_learning_algorithmic", "binary"),
-        ("random", "none"),
-    ],
-)
-def test_bytes_match_a_real_robot(method, state):
-    over = {"method.name": method}
-    if state == "extended":
-        over["method.state"] = "extended"
-    robot = RobotBatch(with_overrides(RobotConfig(), over), GEOMETRY, [0], [0])
-    real = sum(a.nbytes for a in robot.learner_arrays().values())
-    assert by_key()[method, state].bytes_here == real
-
-
 def test_cli_prints_every_method_and_table_1(source_env):
     out = subprocess.run(
         [sys.executable, "-m", "swarm_rl.memory"],
@@ -56,7 +33,7 @@ def test_cli_prints_every_method_and_table_1(source_env):
         env=source_env,
         check=True,
     ).stdout
-    for name in ("modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"):
+    for name in registry.names():
         assert name in out
     for robot in memory.TABLE_1_RAM:
         assert robot in out

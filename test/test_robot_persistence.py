@@ -1,4 +1,5 @@
-"""Saving and loading learner state: resume exactly, move a policy, reject bad files."""
+"""Saving and loading learner state: move a policy, reject bad files (resume exactly, for
+every method: test_robot_methods_conformance.py)."""
 
 from __future__ import annotations
 
@@ -44,23 +45,6 @@ def drive(batch: RobotBatch, ticks: range) -> list[np.ndarray]:
 def make(method: str = "modular", **over) -> RobotBatch:
     config = with_overrides(RobotConfig(), {"method.name": method, **over})
     return RobotBatch(config, GEOMETRY, [5] * ROBOTS, np.arange(ROBOTS))
-
-
-@pytest.mark.parametrize(
-    "method", ["modular", "r_learning", "q_learning_ct", "r_learning_algorithmic", "random"]
-)
-def test_save_load_continue_gives_the_same_future(tmp_path, method):
-    straight = make(method)
-    drive(straight, range(0, 300))  # 300 ticks: not a multiple of the 256-tick RNG block
-    path = tmp_path / "state.npz"
-    straight.save(path)
-    future = drive(straight, range(300, 700))
-    resumed = make(method)
-    resumed.load(path)
-    assert np.array_equal(np.array(drive(resumed, range(300, 700))), np.array(future))
-    for name, arr in straight.learner_arrays().items():
-        assert np.array_equal(arr, resumed.learner_arrays()[name])
-    assert np.array_equal(straight.counters().completed, resumed.counters().completed)
 
 
 def test_policy_moves_to_another_robot(tmp_path):

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from sim_world.configio import with_overrides
-from swarm_rl import rewards
+from swarm_rl import registry, rewards
 from swarm_rl.config import RewardConfig, RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.testing import clear_observation, sense
@@ -133,9 +133,7 @@ def test_reward_functions():
     assert rewards.utility(ei, np.array([0.25])).tolist() == [-0.25]
 
 
-@pytest.mark.parametrize(
-    "method", ["modular", "r_learning", "q_learning_ct", "r_learning_algorithmic"]
-)
+@pytest.mark.parametrize("method", registry.learning_names())
 def test_tables_change_while_learning_and_not_in_evaluation(method):
     script = {}
     for start in range(10, 400, 40):

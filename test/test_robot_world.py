@@ -7,12 +7,13 @@ import pytest
 
 from sim_world import Command, WorldBatch, load_world_config
 from sim_world.configio import with_overrides
-from swarm_rl.config import METHODS, RobotConfig
+from swarm_rl import registry
+from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 
 ROBOTS = 8
 MINUTES = 3
-VARIANTS = [(m, {}) for m in METHODS] + [
+VARIANTS = [(m, {}) for m in registry.names()] + [
     ("modular", {"method.state": "extended"}),
     ("modular", {"council.sigma_unit": "step"}),
 ]
