@@ -18,7 +18,7 @@ avoidance:
   collision_ends: foraging     # C ends: clear (first unblocked tick) | foraging (clear and action over)
   dynamic_window_clearance: 0.1  # m: a sector with nothing nearer is free
 method:
-  name: modular                # random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic
+  name: modular                # a registered method: random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic (docs/methods.md)
   state: binary                # modular only: binary | extended
 reward:
   kind: delta                  # delta (Eq. 3) | omega (Eq. 2) | ei (a cost)

@@ -86,8 +86,9 @@ class MethodConfig(Config):
     """Which collision-avoidance method runs, on which state representation."""
 
     name: str = "modular"
-    """A registered method (swarm_rl.registry): random, dynamic_window, modular, r_learning,
-    q_learning_ct, r_learning_algorithmic, or one registered through an entry point."""
+    """A registered method's name (swarm_rl.registry: the built-ins random, dynamic_window,
+    modular, r_learning, q_learning_ct, r_learning_algorithmic, and any registered through
+    the swarm_rl.methods entry point group; docs/methods.md)."""
     state: Literal["binary", "extended"] = "binary"
     """Per-sensor states of the modular method: binary (2) or extended (9)."""
 

@@ -25,6 +25,8 @@ from swarm_rl.experiments.stats import ALPHA, MARGIN, beyond, greater, holm, tos
 
 __all__ = ["Check", "ClaimResult", "Data", "combine", "judge", "tally"]
 
+# The methods the paper compares head to head (claims 1, 2, 4, 5): the claims name the
+# methods they are about; labels, learning and action spaces come from the registry.
 HEAD_TO_HEAD: tuple[str, ...] = (
     "modular",
     "random",
