@@ -126,8 +126,11 @@ def test_commits_with_the_same_sources_are_one_version() -> None:
     head = _git("rev-parse", "HEAD")
     if head is None:
         pytest.skip("not a git checkout")
-    # A commit that touched only docs or results has its parent's sources.
-    for commit in (_git("log", "--format=%H", "-n", "50", "--", "docs") or "").split():
+    # A commit that touched only docs or results has its parent's sources (a merge
+    # lists only the files it resolved, not what it brought from its second parent).
+    for commit in (
+        _git("log", "--no-merges", "--format=%H", "-n", "50", "--", "docs") or ""
+    ).split():
         touched = (_git("show", "--name-only", "--format=", commit) or "").split()
         if touched and not any(path.startswith(SOURCES) for path in touched):
             parent = _git("rev-parse", f"{commit}~1").strip()
