@@ -118,14 +118,9 @@ RECORDER = QoSProfile(
 # The handshake (/swarm/announce, /swarm/recorder, /swarm/run): reliable and
 # transient local, so that an arena started after its controllers (or
 # restarted) gets every writer's newest announcement at once. A writer keeps
-# only its newest one; a reader keeps many, because one keyless topic's
-# history is shared by all its writers (36 controllers announce at once).
-ANNOUNCE_WRITER = QoSProfile(
-    history=HistoryPolicy.KEEP_LAST,
-    depth=1,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.TRANSIENT_LOCAL,
-)
+# only its newest one (LATCHED); a reader keeps many, because one keyless
+# topic's history is shared by all its writers (36 controllers announce at once).
+ANNOUNCE_WRITER = LATCHED
 ANNOUNCE_READER = QoSProfile(
     history=HistoryPolicy.KEEP_LAST,
     depth=1000,

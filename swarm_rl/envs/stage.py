@@ -46,6 +46,7 @@ from pettingzoo import ParallelEnv
 from sim_world import WorldConfig, load_world_config
 from swarm_rl import actions as action_spaces
 from swarm_rl.config import RobotConfig, load_robot_config
+from swarm_rl.envs.tick import _check
 from swarm_rl.methods import Choice, Method, StageInput, Transition
 
 __all__ = ["ForagingStageEnv"]
@@ -97,10 +98,7 @@ class ForagingStageEnv(ParallelEnv):
     ) -> None:
         from sim_world.configio import with_overrides
 
-        if not isinstance(robots, int) or robots < 1:
-            raise ValueError(f"robots must be a positive integer, got {robots!r}")
-        if not isinstance(max_cycles, int) or max_cycles < 1:
-            raise ValueError(f"max_cycles must be a positive integer, got {max_cycles!r}")
+        _check(robots, max_cycles)
         if reward not in ("delta", "omega", "ei"):
             raise ValueError(f"reward must be 'delta', 'omega' or 'ei', got {reward!r}")
         self.world_config = world_config or load_world_config(arena=arena)
