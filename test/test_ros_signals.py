@@ -18,47 +18,13 @@ import time
 from pathlib import Path
 
 import pytest
+from proctree import alive, descendants
 
 from swarm_rl.bag.reader import read_run
 from swarm_rl.ros.processes import child_environment
 
 pytestmark = pytest.mark.ros
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def _stat(pid: int) -> tuple[int, str, str] | None:
-    """(parent PID, state, start time) of `pid`, None once it is gone."""
-    try:
-        text = Path(f"/proc/{pid}/stat").read_text()
-    except (FileNotFoundError, ProcessLookupError):
-        return None
-    fields = text[text.rindex(")") + 2 :].split()
-    return int(fields[1]), fields[0], fields[19]
-
-
-def descendants(root: int) -> dict[int, str]:
-    """Every process below `root`, by PID, with its start time (to tell a reused PID)."""
-    children: dict[int, list[int]] = {}
-    for entry in os.listdir("/proc"):
-        if entry.isdigit() and (stat := _stat(int(entry))) is not None:
-            children.setdefault(stat[0], []).append(int(entry))
-    found, todo = {}, [root]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            if (stat := _stat(child)) is not None:
-                found[child] = stat[2]
-                todo.append(child)
-    return found
-
-
-def alive(processes: dict[int, str]) -> list[int]:
-    """Those of `processes` still running (a zombie has stopped)."""
-    out = []
-    for pid, started in processes.items():
-        stat = _stat(pid)
-        if stat is not None and stat[2] == started and stat[1] != "Z":
-            out.append(pid)
-    return out
 
 
 @pytest.fixture
