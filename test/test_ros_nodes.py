@@ -110,7 +110,7 @@ def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
     config = load_robot_config()
     node = ControllerNode(2, 5, config, load_ros_config().controller, "arena1", "")
     try:
-        assert node.get_parameter("use_sim_time").value is True
+        assert node.get_parameter("use_sim_time").value is False  # time from observations
         assert node.config.method.name == "random" and node.brain.learning is False
         assert node.robot == 2 and node.seed == 5
         names = {f"robot.{info.name}" for info in configio.fields(config)}
@@ -120,8 +120,11 @@ def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
 
 
 @pytest.mark.parametrize("ros_args", [[]], indirect=True)
-def test_hosted_robots_share_one_clock_subscription_and_all_follow_the_clock(ros_args) -> None:
+def test_controllers_take_no_clock_unless_asked_and_then_follow_it(ros_args) -> None:
+    # A lockstep tick wakes a controller once, for its observation: no /clock
+    # reader by default (issue 15). ROS's use_sim_time, when set, still works.
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
     from rosgraph_msgs.msg import Clock
 
     from sim_world.ros import runtime, topics
@@ -136,17 +139,18 @@ def test_hosted_robots_share_one_clock_subscription_and_all_follow_the_clock(ros
     for node in [*nodes, world]:
         executor.add_node(node)
     try:
-        assert all(n.get_parameter("use_sim_time").value is True for n in nodes)
+        assert all(n.get_parameter("use_sim_time").value is False for n in nodes)
+        nodes[1].set_parameters([Parameter("use_sim_time", value=True)])
         deadline = time.monotonic() + 20
-        times = []
         while time.monotonic() < deadline:
             pub.publish(Clock(clock=stamp(12.5)))
             executor.spin_once(timeout_sec=0.05)
-            times = [n.get_clock().now().nanoseconds for n in nodes]
-            if times == [12_500_000_000] * 4:
+            if nodes[1].get_clock().now().nanoseconds == 12_500_000_000:
                 break
-        assert times == [12_500_000_000] * 4
+        assert nodes[1].get_clock().now().nanoseconds == 12_500_000_000
+        # seen once the clock reached node 1: its reader, and none of the other 3
         assert world.count_subscribers(topics.CLOCK) == 1
+        assert nodes[0].get_clock().now().nanoseconds > 10**18  # still the wall clock
     finally:
         for node in [*nodes, world]:
             node.destroy_node()

@@ -6,8 +6,12 @@ The robot is chosen by the namespace (``/robot_<i>``) or the ``robot_id``
 parameter. Every robot setting is a read-only parameter ``robot.<key>``
 (method: ``robot.method.name``, reward: ``robot.reward.kind``, ...) and the
 node's own settings ``controller.<key>`` (learning, policy_in, policy_out,
-save_period), generated from the configuration classes. ``use_sim_time``
-is on: the node's clock follows ``/clock``.
+save_period), generated from the configuration classes. The robot takes
+simulated time from each observation (its tick times the control period),
+so a controller does not subscribe to ``/clock``: a lockstep tick wakes it
+once, for its observation. ROS's own ``use_sim_time`` (off by default) makes
+the node's clock follow ``/clock`` when asked, e.g. for log times; it changes
+no decision.
 
 Per observation of tick k it runs the robot core once (`RobotBatch.act`, a
 batch of one) and publishes the command for tick k, then a DecisionRecord for
@@ -31,7 +35,6 @@ from pathlib import Path
 from typing import Any
 
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from swarm_msgs.msg import Announce, DecisionRecord, RobotCommand, RobotObservation
 
 from sim_world.config import load_world_config
@@ -68,11 +71,7 @@ class ControllerNode(Node):
         namespace: str | None = None,
         own_brain: bool = True,
     ) -> None:
-        super().__init__(
-            "controller",
-            namespace=namespace,
-            parameter_overrides=[Parameter("use_sim_time", value=True)],
-        )
+        super().__init__("controller", namespace=namespace)
         self.robot = self._robot_id(robot)
         self.seed = self._declare("seed", seed, "Root seed of the run.")
         arena = self._declare("arena", arena, "Arena name in world.yaml (its geometry).")
@@ -273,7 +272,6 @@ def build(options: Any) -> list[ControllerNode]:
             robot, options.seed, config, node_settings, options.arena, options.world_config,
             ns, own_brain=not batch,
         ))  # fmt: skip
-    share_clock(nodes)
     if batch:
         first = nodes[0]
         span = f"{hosted[0]}-{hosted[-1]}"
@@ -285,31 +283,6 @@ def build(options: Any) -> list[ControllerNode]:
         for row, node in enumerate(nodes):
             node.shared, shared.nodes[row] = shared, node
     return nodes
-
-
-def share_clock(nodes: list[Node]) -> None:
-    """Let the first node's /clock subscription drive the clocks of all `nodes`.
-
-    Each rclpy node with ``use_sim_time`` subscribes to /clock on its own, so a
-    process hosting N robots would take N copies of every tick's clock
-    message (and the arena would write each tick's clock to N readers there).
-    The other nodes keep ``use_sim_time`` true and their clocks still follow
-    /clock, through the first node's time source (rclpy's `TimeSource`
-    drives every clock attached to it); only their own subscriptions go.
-    Changing ``use_sim_time`` on a node later makes its own time source
-    subscribe again as usual.
-    """
-    if len(nodes) < 2:
-        return
-    # rclpy keeps a node's time source private; this is its documented job
-    # (attach_clock), reached through the node that owns it
-    source = nodes[0]._time_source
-    for node in nodes[1:]:
-        own = node._time_source
-        if own._clock_sub is not None:
-            node.destroy_subscription(own._clock_sub)
-            own._clock_sub = None
-        source.attach_clock(node.get_clock())
 
 
 def main(args: list[str] | None = None) -> None:
