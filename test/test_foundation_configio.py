@@ -139,3 +139,34 @@ def test_packaged_config_prefers_the_checkout_then_installed_prefixes(
     assert packaged_config("only_installed.yaml") == installed
     with pytest.raises(ConfigError, match=r"nowhere\.yaml not found; looked in: "):
         packaged_config("nowhere.yaml")
+
+
+def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
+    out = []
+    for key in sorted(set(a) | set(b)):
+        x, y = a.get(key), b.get(key)
+        if isinstance(x, dict) and isinstance(y, dict):
+            out += _differences(x, y, f"{prefix}{key}.")
+        elif x != y:
+            out.append(f"{prefix}{key}: class {x!r}, YAML {y!r}")
+    return out
+
+
+def test_the_packaged_yaml_files_hold_the_classes_defaults() -> None:
+    # Every default is written twice, as the field's default and in the YAML
+    # (issue 14): they must not drift apart. (The arenas exist only in YAML.)
+    from sim_world.config import WorldFile
+    from sim_world.config import default_config_path as world_yaml
+    from sim_world.ros.settings import RosFile
+    from sim_world.ros.settings import default_config_path as ros_yaml
+    from swarm_rl.config import RobotConfig
+    from swarm_rl.config import default_config_path as robot_yaml
+
+    world = load(WorldFile, world_yaml())
+    pairs = [
+        (RobotConfig(), load(RobotConfig, robot_yaml())),
+        (RosFile(), load(RosFile, ros_yaml())),
+        (WorldFile(arenas=world.arenas), world),
+    ]
+    for default, packaged in pairs:
+        assert _differences(default.model_dump(), packaged.model_dump()) == []
