@@ -27,8 +27,3 @@ def robot_stream(seed: int, robot: int) -> np.random.SeedSequence:
 def world_rng(seed: int) -> np.random.Generator:
     """A generator on the world's stream."""
     return np.random.default_rng(world_stream(seed))
-
-
-def robot_rngs(seed: int, robots: int) -> list[np.random.Generator]:
-    """One generator per robot 0..robots-1."""
-    return [np.random.default_rng(robot_stream(seed, i)) for i in range(robots)]

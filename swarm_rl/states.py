@@ -27,11 +27,6 @@ STATES_PER_SENSOR = {"binary": 2, "extended": 9}
 FULL_STATES = 2**SENSORS
 
 
-def blocked(ranges: np.ndarray, kinds: np.ndarray, radius: float) -> np.ndarray:
-    """Robot within `radius` per sensor: ranges (B, 8) m, kinds (B, 8) -> (B, 8) bool."""
-    return (kinds == KIND_ROBOT) & (ranges <= radius)
-
-
 def binary_states(block: np.ndarray) -> np.ndarray:
     """Per-sensor binary states (M, 8) int64 from blocked (M, 8) bool."""
     return block.astype(np.int64)

@@ -103,10 +103,3 @@ class ArenaMarkers:
             for marker, (x, y) in zip(self.pucks, np.asarray(pucks).tolist(), strict=False):
                 marker.pose.position.x, marker.pose.position.y = x, y
         return self.msg
-
-
-def arena_markers(
-    config: Any, time: float, pose: np.ndarray, led: np.ndarray, pucks: np.ndarray | None
-) -> MarkerArray:
-    """Markers of the whole arena at simulated `time`, s (a fresh `ArenaMarkers` message)."""
-    return ArenaMarkers(config, len(pose)).update(time, pose, led, pucks)
