@@ -256,6 +256,22 @@ def test_sigterm_stops_a_controller_cleanly(group: Group, tmp_path: Path) -> Non
     assert os.path.getsize(policy) > 0
 
 
+def test_sigterm_saves_a_hosted_batch_once_for_all_its_robots(
+    group: Group, tmp_path: Path
+) -> None:
+    from swarm_rl.persistence import read
+
+    pattern = str(tmp_path / "p_{robot}.npz")
+    group.start("c", _argv(CONTROLLER, "--robots", "0-2", "--policy-out", pattern))
+    _wait_for(lambda: "ready" in (tmp_path / "c.log").read_text(), 60, "the controllers")
+    group.procs["c"].send_signal(signal.SIGTERM)
+    assert group.wait("c") == 0
+    saved = sorted(path.name for path in tmp_path.glob("p_*"))
+    assert saved == ["p_0-2.npz"], saved  # one file, no partial one left behind
+    header, _ = read(tmp_path / "p_0-2.npz")
+    assert header["robots"] == 3 and header["robot_ids"] == [0, 1, 2]
+
+
 def test_realtime_mode_ticks_on_the_wall_clock(group: Group, tmp_path: Path) -> None:
     group.start("c", _argv(CONTROLLER, "--robots", "0-1"))
     group.start("arena", _argv(

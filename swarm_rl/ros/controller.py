@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import secrets
 import time
 from pathlib import Path
@@ -192,10 +191,7 @@ class ControllerNode(Node):
             return
         if not self.settings.policy_out:
             return
-        target = Path(self.settings.policy_out)
-        temporary = target.with_name(target.name + ".partial.npz")
-        self.brain.save(str(temporary))
-        os.replace(temporary, target)
+        self.brain.save(self.settings.policy_out)  # atomic: persistence.save renames
 
 
 def _check_id(world: Any, robot: int) -> None:

@@ -16,9 +16,7 @@ incomplete tick k is dropped and the batch starts on k+1.
 from __future__ import annotations
 
 import logging
-import os
 import time
-from pathlib import Path
 from typing import Any
 
 from swarm_msgs.msg import RobotObservation
@@ -90,7 +88,4 @@ class SharedBrain:
         """Write the batch's learner (and runtime) state to policy_out, atomically."""
         if not self.policy_out:
             return
-        target = Path(self.policy_out)
-        temporary = target.with_name(target.name + ".partial.npz")
-        self.brain.save(str(temporary))
-        os.replace(temporary, target)
+        self.brain.save(self.policy_out)  # atomic: persistence.save writes, then renames
