@@ -20,8 +20,9 @@ from numpy and the C library to sim_world.fmath (issue 15): since then no
 digest depends on the CPU. Checked identical on an Intel Xeon with AVX-512
 under NPY_DISABLE_CPU_FEATURES unset, "X86_V4" and "X86_V3 X86_V4", and
 with NUMBA_CPU_NAME=generic (test/test_cpu_independence.py runs all four in
-CI). Before that change the robot cases differed between AVX-512 and AVX2
-code paths.
+CI), and on an AMD EPYC with AVX2 and no AVX-512 (2026-12-16: all 21
+digests match the golden file made on the Xeon). Before that change the
+robot cases differed between AVX-512 and AVX2 code paths.
 """
 
 from __future__ import annotations
