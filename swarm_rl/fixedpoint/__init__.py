@@ -1,0 +1,15 @@
+"""The fixed-point modular learner (``ucb.arithmetic: fixed``, issue 16): integer arithmetic only.
+
+Modules (no rclpy; floats only where the tables are computed, on the host):
+
+- `arith`: Q16.16 formats, the LN / INV_SQRT tables, ln_q, inv_sqrt_q, isqrt, sqrt_q, tdiv;
+- `pcg32`: each robot's PCG32 generator, vectorised;
+- `learner`: the batched fixed CT-UCB1 learners and the integer council;
+- `modular`: the modular method's fixed mode (quantised settings, decide, learn);
+- `reference`: the same rules for one robot in plain Python ints (replays a trace);
+- `header`: the C header ``firmware/swarm_tables.h``;
+- `trace`: decision traces of real runs, the equivalence tests' input.
+
+``python -m swarm_rl.fixedpoint header|trace ...`` (see ``--help``). The rules:
+docs/model.md, section "The fixed-point modular learner".
+"""
