@@ -29,6 +29,7 @@ ucb:
   rate: 0.1                    # paper: learning rate 0.1
   exploration: 1.0
   bonus_scale: std             # range (max - min of the rates seen) | std (2 x running std)
+  arithmetic: float            # float | fixed: integer Q16.16 learner + council, as firmware/ (docs/model.md)
 council:
   sigma: 2.0                   # Algorithm 1
   sigma_unit: deg              # deg (literal) | step (45-degree steps)

@@ -121,6 +121,10 @@ class UCBConfig(Config):
     bonus_scale: Literal["range", "std"] = "std"
     """The bonus's scale: the range (max - min) of the reward rates the robot has seen,
     or twice their running standard deviation (std: robust to a rare outlier)."""
+    arithmetic: Literal["float", "fixed"] = "float"
+    """float (numpy float64), or fixed: the learners and the council in integer
+    arithmetic only, Q16.16, as a robot without an FPU runs them (docs/model.md,
+    "The fixed-point modular learner"; bit-identical to the C library in firmware/)."""
 
 
 class CouncilConfig(Config):

@@ -15,8 +15,8 @@ no world needed).
   worlds, bit for bit (its own random stream, a robot's tables its own row);
 - `check_save_load`: saving, loading into new robots and continuing gives
   the same future as never stopping;
-- `check_learning_off`: with learning off the tables never change and no
-  decision is marked as learning;
+- `check_learning_off`: with learning off the tables never change (a random
+  generator's state, `generator_arrays`, moves) and no decision is marked as learning;
 - `check_memory`: the learner arrays have the declared layout's names,
   shapes and types, and the memory table counts them.
 """
@@ -51,12 +51,16 @@ SEEDS = (4, 11)
 ROBOTS = 3
 
 
-def _config(name: str, state: str = "binary") -> RobotConfig:
-    return with_overrides(RobotConfig(), {"method.name": name, "method.state": state})
+def _config(name: str, state: str = "binary", variant: str | None = None) -> RobotConfig:
+    settings = {"method.name": name, "method.state": state}
+    settings |= registry.get(name).variants.get(variant, {})
+    return with_overrides(RobotConfig(), settings)
 
 
 def _batch(name: str, state: str = "binary", *, learning: bool = True) -> RobotBatch:
-    return RobotBatch.for_worlds(_config(name, state), GEOMETRY, SEEDS, ROBOTS, learning=learning)
+    state, _, variant = state.partition("/")
+    config = _config(name, state, variant or None)
+    return RobotBatch.for_worlds(config, GEOMETRY, SEEDS, ROBOTS, learning=learning)
 
 
 def _drive(batch: RobotBatch, ticks: range) -> np.ndarray:
@@ -68,7 +72,14 @@ def _drive(batch: RobotBatch, ticks: range) -> np.ndarray:
 
 
 def _states(name: str) -> list[str]:
-    return [s for s, layout in registry.get(name).layouts().items() if layout.implemented]
+    """The runnable state settings, and ``state/variant`` for each of the method's variants."""
+    cls = registry.get(name)
+    return [
+        f"{state}/{variant}" if variant else state
+        for variant in (None, *cls.variants)
+        for state, layout in (cls.layouts(variant) if variant else cls.layouts()).items()
+        if layout.implemented
+    ]
 
 
 def check_declaration(name: str) -> None:
@@ -114,7 +125,7 @@ def check_save_load(name: str, directory: str | Path) -> None:
     for state in _states(name):
         straight = _batch(name, state)
         _drive(straight, range(0, 300))  # not a multiple of the 256-tick draw block
-        path = Path(directory) / f"conformance-{name}-{state}.npz"
+        path = Path(directory) / f"conformance-{name}-{state.replace('/', '-')}.npz"
         straight.save(path)
         future = _drive(straight, range(300, 700))
         resumed = _batch(name, state)
@@ -138,7 +149,8 @@ def check_learning_off(name: str) -> None:
             if batch.decisions is not None:
                 assert not batch.decisions.learning, f"{name}: a decision learns"
         for table, array in batch.learner_arrays().items():
-            assert np.array_equal(before[table], array), f"{name}/{state}: {table} changed"
+            if table not in batch.method.generator_arrays:  # draws go on, learning or not
+                assert np.array_equal(before[table], array), f"{name}/{state}: {table} changed"
 
 
 def check_memory(name: str) -> None:
@@ -146,7 +158,8 @@ def check_memory(name: str) -> None:
     cls = registry.get(name)
     rows = {(row.method, row.state): row for row in memory.rows()}
     for state in _states(name):
-        layout = cls.layouts()[state]
+        plain, _, variant = state.partition("/")
+        layout = (cls.layouts(variant) if variant else cls.layouts())[plain]
         arrays = _batch(name, state).learner_arrays()
         assert set(arrays) == set(layout.shapes), f"{name}/{state}: tables {sorted(arrays)}"
         for table, (shape, dtype) in layout.shapes.items():

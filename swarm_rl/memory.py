@@ -50,24 +50,29 @@ class MemoryRow:
     """False for layouts this project does not run (the 9^8-state full learners)."""
 
 
-def _row(method: str, state: str, states: int, shapes: dict, implemented: bool) -> MemoryRow:
+def _row(method: str, state: str, layout: object) -> MemoryRow:
     entries = here = compact = 0
-    for shape, dtype in shapes.values():
+    for shape, dtype in layout.shapes.values():
         size = int(np.prod(shape[1:], dtype=np.int64))  # per robot
         entries += size
         here += size * dtype.itemsize
-        compact += size * _COMPACT[dtype.kind]
-    return MemoryRow(method, state, states, entries, here, compact, implemented)
+        # an exact layout (fixed point) already has the embedded widths
+        compact += size * (dtype.itemsize if layout.exact else _COMPACT[dtype.kind])
+    return MemoryRow(method, state, layout.states, entries, here, compact, layout.implemented)
 
 
 def rows() -> list[MemoryRow]:
     """The accounting for every registered method and state representation
-    (a method without a learner: one row, state "none")."""
+    (a method without a learner: one row, state "none"; a method's `variants`
+    add rows, state e.g. "binary/fixed")."""
     out = []
     for method in registry.methods():
-        for state, layout in method.layouts().items():
-            shown = state if method.learns else "none"
-            out.append(_row(method.name, shown, layout.states, layout.shapes, layout.implemented))
+        for variant in (None, *method.variants):
+            layouts = method.layouts(variant) if variant else method.layouts()  # old signature too
+            for state, layout in layouts.items():
+                shown = state if method.learns else "none"
+                shown += f"/{variant}" if variant else ""  # e.g. binary/fixed
+                out.append(_row(method.name, shown, layout))
     return out
 
 
@@ -84,24 +89,24 @@ def report() -> str:
         "Learner state per robot (this implementation: float64 values, int64 counts;",
         "compact: 4-byte values, 2-byte counts), against the RAM of the paper's Table 1.",
         "",
-        f"{'method':24s} {'state':9s} {'states':>11s} {'entries':>12s} "
+        f"{'method':24s} {'state':14s} {'states':>11s} {'entries':>12s} "
         f"{'bytes here':>11s} {'compact':>10s}",
     ]
     table = rows()
     for r in table:
         note = "" if r.implemented else "  (not run: too large)"
         lines.append(
-            f"{r.method:24s} {r.state:9s} {r.states:>11,d} {r.entries:>12,d} "
+            f"{r.method:24s} {r.state:14s} {r.states:>11,d} {r.entries:>12,d} "
             f"{_size(r.bytes_here):>11s} {_size(r.bytes_compact):>10s}{note}"
         )
     lines += ["", "Share of each robot's RAM taken by the compact layout (>100%: does not fit):"]
-    lines.append(f"{'method':24s} {'state':9s} " + " ".join(f"{n:>13s}" for n in TABLE_1_RAM))
-    lines.append(f"{'':34s}" + " ".join(f"{_size(v):>13s}" for v in TABLE_1_RAM.values()))
+    lines.append(f"{'method':24s} {'state':14s} " + " ".join(f"{n:>13s}" for n in TABLE_1_RAM))
+    lines.append(f"{'':39s}" + " ".join(f"{_size(v):>13s}" for v in TABLE_1_RAM.values()))
     for r in table:
         if r.bytes_compact == 0:
             continue
         shares = " ".join(f"{100 * r.bytes_compact / v:>12.1f}%" for v in TABLE_1_RAM.values())
-        lines.append(f"{r.method:24s} {r.state:9s} {shares}")
+        lines.append(f"{r.method:24s} {r.state:14s} {shares}")
     return "\n".join(lines)
 
 

@@ -102,6 +102,12 @@ class Transition:
     duration: np.ndarray
     """tau = C + P (M,) s."""
     next_full_state: np.ndarray
+    c_ticks: np.ndarray | None = None
+    """C in whole ticks (M,) int (the fixed-point mode's durations)."""
+    p_ticks: np.ndarray | None = None
+    """P in whole ticks (M,) int."""
+    n: np.ndarray | None = None
+    """Robots in the collision at the stage's start (M,) int."""
 
 
 @dataclass(frozen=True)
@@ -114,6 +120,8 @@ class Layout:
     """Table name -> (shape with a first axis of 1 robot, numpy dtype), as `learner_arrays`."""
     implemented: bool = True
     """False for a layout that is counted in the memory table but never run (too large)."""
+    exact: bool = False
+    """True when the arrays already have an embedded part's widths (the fixed-point mode)."""
 
 
 class Method:
@@ -138,10 +146,16 @@ class Method:
     """The state representation saved in learner files; None: the ``method.state`` setting."""
     sections: ClassVar[dict[str, type[Config]]] = {}
     """Robot-configuration sections this method reads, and their classes."""
+    variants: ClassVar[dict[str, dict]] = {}
+    """Named settings (key -> value overrides) that change the learner's tables; the
+    memory table and the conformance checks cover each (modular: ``fixed``)."""
+    generator_arrays: ClassVar[tuple[str, ...]] = ()
+    """Learner arrays that are a random generator's state: they move with learning off."""
 
     @classmethod
-    def layouts(cls) -> dict[str, Layout]:
-        """Learner state per robot for each ``method.state`` setting the method knows."""
+    def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
+        """Learner state per robot for each ``method.state`` setting the method knows
+        (under the `variants` entry `variant`, None: the defaults)."""
         return {"binary": Layout(0)}
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
@@ -151,6 +165,9 @@ class Method:
     def learner_arrays(self) -> dict[str, np.ndarray]:
         """Learner state by name (empty for non-learning methods)."""
         return {}
+
+    def bind(self, seeds: np.ndarray, robot_ids: np.ndarray) -> None:
+        """Called once by `RobotBatch` with each row's world seed and robot id (B,)."""
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         """The action for each robot of `stage`."""
@@ -200,13 +217,20 @@ class ModularMethod(Method):
     per_sensor = True
     state_name = None
     sections: ClassVar[dict[str, type[Config]]] = {"ucb": UCBConfig, "council": CouncilConfig}
+    variants: ClassVar[dict[str, dict]] = {"fixed": {"ucb.arithmetic": "fixed"}}
+    generator_arrays: ClassVar[tuple[str, ...]] = ("pcg_state",)
 
     @classmethod
-    def layouts(cls) -> dict[str, Layout]:
+    def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
+        from .fixedpoint.learner import FixedCTUCB1
+
+        table = FixedCTUCB1 if variant == "fixed" else CTUCB1
+        bonus = UCBConfig().bonus_scale
         return {
             state: Layout(
                 SENSORS * per,
-                CTUCB1.table_shapes(1, SENSORS, per, cls.actions, UCBConfig().bonus_scale),
+                table.table_shapes(1, SENSORS, per, cls.actions, bonus),
+                exact=variant == "fixed",
             )
             for state, per in STATES_PER_SENSOR.items()
         }
@@ -215,6 +239,13 @@ class ModularMethod(Method):
         super().__init__(config, robots)
         states = STATES_PER_SENSOR[config.method.state]
         ucb = config.ucb
+        self.fixed = None
+        if ucb.arithmetic == "fixed":
+            from .fixedpoint.modular import FixedModular
+
+            self.fixed = FixedModular(config, robots)
+            self.learner = self.fixed.learner
+            return
         self.learner = CTUCB1(
             robots, SENSORS, states, self.actions, ucb.rate, ucb.exploration, ucb.bonus_scale
         )
@@ -226,7 +257,13 @@ class ModularMethod(Method):
     def learner_arrays(self) -> dict[str, np.ndarray]:
         return self.learner.arrays()
 
+    def bind(self, seeds: np.ndarray, robot_ids: np.ndarray) -> None:
+        if self.fixed is not None:
+            self.learner.seed(seeds, robot_ids)  # each robot's own PCG32
+
     def decide(self, stage: StageInput, learning: bool) -> Choice:
+        if self.fixed is not None:
+            return self.fixed.decide(stage, learning)
         # 8 tie-break offsets in 0..7 from one draw: 3 bits each
         bits = (stage.uniforms[:, 2] * 2**24).astype(np.int64)
         offsets = (bits[:, None] >> _SHIFTS) & 7
@@ -248,6 +285,9 @@ class ModularMethod(Method):
         return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)
 
     def learn(self, done: Transition) -> None:
+        if self.fixed is not None:
+            self.fixed.learn(done)
+            return
         # the stage's reward goes to all 8 learners, no credit assignment
         # credit "executed": one arm, the action taken, for all 8 learners
         executed = self.config.council.credit == "executed"
@@ -264,7 +304,7 @@ class _FullStateMethod(Method):
     epsilon = 0.0
 
     @classmethod
-    def layouts(cls) -> dict[str, Layout]:
+    def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
         # the full extended state (9^8 states) is counted, never allocated
         return {
             state: Layout(count, cls._table_shapes(count), state == "binary")
@@ -359,7 +399,7 @@ class RLearningAlgorithmicMethod(RLearningMethod):
     actions = len(actions.ALGORITHMS)
 
     @classmethod
-    def layouts(cls) -> dict[str, Layout]:
+    def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
         return {"binary": Layout(FULL_STATES, cls._table_shapes(FULL_STATES))}
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:

@@ -118,6 +118,7 @@ class RobotBatch:
         if self.size == 0:
             raise ValueError("a robot batch needs at least one robot")
         self.method = make_method(config, self.size)
+        self.method.bind(self.streams.seeds, self.robot_ids)
         self.learning = bool(learning)
         self.decisions: Decisions | None = None
         """The stages that began during the last `act`, or None when none did."""

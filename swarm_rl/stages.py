@@ -69,12 +69,14 @@ class StageBook:
         prev = self.previous[rows]
         value = rewards.reward(self.reward_config, c, p, prev[:, _N])
         cv, pv, vv = c, p, value  # the completed stages' values
+        cvt = c_ticks
         if not np.logical_and.reduce(valid):
-            rows, prev, length, next_full = (
+            rows, prev, length, next_full, cvt = (
                 rows[valid],
                 prev[valid],
                 length[valid],
                 next_full[valid],
+                c_ticks[valid],
             )
             cv, pv, vv = c[valid], p[valid], value[valid]
             c, p, value = (np.where(valid, x, np.nan) for x in (c, p, value))
@@ -98,6 +100,9 @@ class StageBook:
                     utility=rewards.utility(self.reward_config, vv),
                     duration=length * self.dt,
                     next_full_state=next_full,
+                    c_ticks=cvt,
+                    p_ticks=length - cvt,
+                    n=prev[:, _N],
                 )
             )
         return {

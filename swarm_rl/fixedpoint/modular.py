@@ -1,0 +1,126 @@
+"""The modular method's fixed-point mode (``ucb.arithmetic: fixed``): learners plus council.
+
+`swarm_rl.methods.ModularMethod` hands its decisions and updates to a
+`FixedModular` when the setting is ``fixed``. The float settings are
+quantised once here (`Settings`), the control period becomes whole
+milliseconds, and every decision draws r1 and r2 from the robot's PCG32
+(docs/model.md, "The fixed-point modular learner").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .. import actions
+from ..methods import Choice, StageInput, Transition
+from ..states import SENSORS, STATES_PER_SENSOR
+from .arith import kernel_q, quantise
+from .learner import FixedCTUCB1, council, reward_rate
+
+if TYPE_CHECKING:
+    from ..config import RobotConfig
+
+_SHIFTS = 3 * np.arange(SENSORS)
+_OWN_DIRECTION = np.arange(SENSORS)[None, :]
+_AHEAD = np.zeros((1, SENSORS), dtype=np.int64)
+
+
+def control_period_ms(period: float) -> int:
+    """The control period in whole ms; any other period is refused (ValueError)."""
+    ms = round(period * 1000.0)
+    if ms < 1 or abs(period * 1000.0 - ms) > 1e-9 * ms:
+        raise ValueError(
+            f"ucb.arithmetic: fixed needs a control period of a whole number of ms, got "
+            f"foraging.control_period = {period!r} s"
+        )
+    return ms
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The quantised configuration (`sl_config` in C; the trace's C record)."""
+
+    states: int
+    rate_q: int
+    exploration_q: int
+    alpha_q: int
+    beta_q: int
+    reward: str
+    bonus_scale: str
+    credit: str
+    clear_vote: str
+    weights: tuple[int, ...]
+    """The council kernel W[0..4]."""
+    dt_ms: int
+
+    @classmethod
+    def from_config(cls, config: RobotConfig) -> Settings:
+        """Quantise `config` (round half to even of x * 65536)."""
+        ucb, cc = config.ucb, config.council
+        return cls(
+            states=STATES_PER_SENSOR[config.method.state],
+            rate_q=quantise(ucb.rate),
+            exploration_q=quantise(ucb.exploration),
+            alpha_q=quantise(config.reward.alpha),
+            beta_q=quantise(config.reward.beta),
+            reward=config.reward.kind,
+            bonus_scale=ucb.bonus_scale,
+            credit=cc.credit,
+            clear_vote=cc.clear_vote,
+            weights=tuple(int(w) for w in kernel_q(cc.sigma, cc.sigma_unit)),
+            dt_ms=control_period_ms(config.foraging.control_period),
+        )
+
+    def record(self) -> str:
+        """The trace's configuration line: ``C S rate_q ... W4``."""
+        enums = (
+            ("delta", "omega", "ei").index(self.reward),
+            ("range", "std").index(self.bonus_scale),
+            ("vote", "executed").index(self.credit),
+            ("sector", "heading").index(self.clear_vote),
+        )
+        fields = (self.states, self.rate_q, self.exploration_q, self.alpha_q, self.beta_q)
+        return "C " + " ".join(map(str, (*fields, *enums, *self.weights)))
+
+
+class FixedModular:
+    """The fixed-point learners and council of B robots (a `ModularMethod`'s engine)."""
+
+    def __init__(self, config: RobotConfig, robots: int) -> None:
+        self.settings = s = Settings.from_config(config)
+        self.learner = FixedCTUCB1(
+            robots, SENSORS, s.states, SENSORS, s.rate_q, s.exploration_q, s.bonus_scale
+        )
+        self.weights = np.array(s.weights, dtype=np.int64)
+        self.clear_votes = _OWN_DIRECTION if s.clear_vote == "sector" else _AHEAD
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        """Decision steps 1-4 for the robots of `stage`."""
+        r1, r2 = self.learner.draws(stage.rows).T
+        votes = np.repeat(self.clear_votes, len(stage.rows), axis=0).astype(np.int64)
+        robot, sensor = stage.block.nonzero()
+        if robot.size:
+            offsets = (r1[robot] >> _SHIFTS[sensor]) & 7
+            votes[robot, sensor] = self.learner.choose(
+                stage.rows[robot],
+                sensor,
+                stage.sensor_state[robot, sensor],
+                offsets,
+                greedy=not learning,
+            )
+        fused, action = council(votes, self.weights, r2)
+        dist = fused / np.add.reduce(fused, axis=1, keepdims=True).astype(np.float64)
+        heading = actions.vectorial_heading(action)
+        return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)
+
+    def learn(self, done: Transition) -> None:
+        """Update steps 1-4 with the finished stages (integer ticks from the stage book)."""
+        s = self.settings
+        c_ms = done.c_ticks * s.dt_ms
+        p_ms = done.p_ticks * s.dt_ms
+        x = reward_rate(s.reward, c_ms, p_ms, done.n, s.alpha_q, s.beta_q)
+        arms = done.action[:, None] if s.credit == "executed" else done.votes
+        self.learner.update(done.rows, done.sensor_state, arms, x)
