@@ -54,22 +54,3 @@ def draw(state: np.ndarray, inc: np.ndarray, rows: np.ndarray, count: int) -> np
         old = old * MULTIPLIER + add
     state[rows] = old
     return out
-
-
-class Scalar:
-    """One PCG32 generator in Python ints (the scalar reference's)."""
-
-    def __init__(self, initstate: int, initseq: int) -> None:
-        self.inc = ((initseq << 1) | 1) & 0xFFFFFFFFFFFFFFFF
-        self.state = 0
-        self.next()
-        self.state = (self.state + initstate) & 0xFFFFFFFFFFFFFFFF
-        self.next()
-
-    def next(self) -> int:
-        """pcg32_random_r: the next 32-bit output."""
-        old = self.state
-        self.state = (old * 6364136223846793005 + self.inc) & 0xFFFFFFFFFFFFFFFF
-        shifted = (((old >> 18) ^ old) >> 27) & 0xFFFFFFFF
-        rot = old >> 59
-        return ((shifted >> rot) | (shifted << ((-rot) & 31))) & 0xFFFFFFFF
