@@ -71,7 +71,7 @@ def test_ten_thousand_stages_of_a_36_robot_sweep_replay_identically(
         "council.sigma_unit": sigma_unit,
         "ucb.bonus_scale": bonus_scale,
     }
-    records = trace.record(robots=36, seeds=(0, 1), ticks=2000, overrides=overrides)
+    records = trace.record(robots=36, seeds=(0, 1), ticks=2600, overrides=overrides)
     assert _check(records) >= 10_000
 
 
