@@ -5,7 +5,8 @@
 Runs `sim_world.World` and one `swarm_rl.RobotBatch` of all robots exactly as
 the ROS run does (same seeds, same tick order) and writes ``pose (T, N, 3)``
 and ``delivered (T,)`` (pucks delivered by the end of each tick) to an
-``.npz``. With ``--as-messages`` every observation first goes through the
+``.npz``, with every stage's ``decision_robot``, ``decision_action`` and
+``decision_votes`` in tick order. With ``--as-messages`` every observation first goes through the
 rounding the ROS messages apply (sensor ranges and neighbour headings are
 float32 in swarm_msgs/RobotObservation), so a ROS run must equal it bit for
 bit; without it, it equals a ROS run only if the world's readings are
@@ -48,10 +49,18 @@ def run(
     arena: str = "arena1",
     learning: bool = True,
     messages: bool = False,
+    arithmetic: str | None = None,
+    decisions: list | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Poses ``(ticks, robots, 3)`` of ticks 0..ticks-1 and deliveries by each tick's end."""
+    """Poses ``(ticks, robots, 3)`` of ticks 0..ticks-1 and deliveries by each tick's end.
+
+    `decisions`, if given, receives one (robot id, action, votes) per stage, in tick order.
+    """
     config = load_world_config(None, arena)
-    robot_config = with_overrides(load_robot_config(), {"method.name": method})
+    settings = {"method.name": method}
+    if arithmetic:
+        settings["ucb.arithmetic"] = arithmetic
+    robot_config = with_overrides(load_robot_config(), settings)
     world = World(config, robots)
     observation, _ = world.reset(seed=seed)
     brain = RobotBatch(
@@ -65,6 +74,11 @@ def run(
         poses[tick] = observation.pose
         seen = as_messages(observation) if messages else observation
         observation, events = world.step(brain.act(seen))
+        made = brain.decisions
+        if decisions is not None and made is not None:
+            votes = made.votes if made.votes is not None else np.zeros((len(made.rows), 0))
+            ids, action = made.robot_ids.tolist(), made.action.tolist()
+            decisions += zip(ids, action, votes.tolist(), strict=True)
         total += int(np.count_nonzero(events.delivered))
         delivered[tick] = total
     return poses, delivered
@@ -82,14 +96,23 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--arena", default="arena1")
     parser.add_argument("--learning", choices=("on", "off"), default="on")
     parser.add_argument("--as-messages", action="store_true", help="round as the messages do")
+    parser.add_argument("--arithmetic", help="modular learner: float or fixed (robot.yaml)")
     parser.add_argument("--out", type=Path, required=True)
     options = parser.parse_args(argv)
     dt = load_world_config(None, options.arena).dt
+    made: list = []
     poses, delivered = run(
         options.robots, options.seed, round(options.duration / dt), method=options.method,
         arena=options.arena, learning=options.learning == "on", messages=options.as_messages,
+        arithmetic=options.arithmetic, decisions=made,
     )  # fmt: skip
-    np.savez(options.out, pose=poses, delivered=delivered)
+    robot = np.array([d[0] for d in made], dtype=np.int64)
+    action = np.array([d[1] for d in made], dtype=np.int64)
+    votes = np.array([d[2] for d in made], dtype=np.int64).reshape(len(made), -1)
+    np.savez(
+        options.out, pose=poses, delivered=delivered,
+        decision_robot=robot, decision_action=action, decision_votes=votes,
+    )  # fmt: skip
     print(f"{len(poses)} ticks, {int(delivered[-1]) if len(delivered) else 0} pucks delivered")
 
 

@@ -55,6 +55,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--robots", type=int, default=16, help="robots (default 16)")
     p.add_argument("--method", default="modular", help="collision-avoidance method")
     p.add_argument("--reward", help="reward (delta, omega, ei; default: robot.yaml)")
+    p.add_argument("--arithmetic", help="modular learner: float or fixed (default: robot.yaml)")
     p.add_argument("--arena", default="arena1", help="arena name in world.yaml")
     p.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
     p.add_argument("--duration", type=float, default=180.0, help="simulated seconds (180)")
@@ -123,6 +124,7 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
     ctl += ["--method", options.method, "--learning", options.learning]
     for flag, value in (
         ("--reward", options.reward),
+        ("--arithmetic", options.arithmetic),
         ("--policy-in", options.policy_in),
         ("--policy-out", options.policy_out),
     ):

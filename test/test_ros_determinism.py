@@ -117,3 +117,29 @@ def test_ros_run_equals_plain_in_process_run(per_process, tmp_path: Path) -> Non
     poses, delivered = in_process(tmp_path, _env())
     np.testing.assert_array_equal(run.pose, poses, err_msg="float32 rounding changed the run")
     np.testing.assert_array_equal(run.delivered_total, delivered)
+
+
+def test_ros_fixed_point_run_decides_as_in_process(tmp_path: Path) -> None:
+    """ucb.arithmetic: fixed through ROS: every stage's action and votes as in-process."""
+    done = launch(tmp_path / "run", _env(), "--arithmetic", "fixed", "--quiet")
+    assert done.returncode == 0, done.stdout + done.stderr
+    run = read_run(tmp_path / "run", robots=ROBOTS)
+    out = tmp_path / "fixed.npz"
+    argv = [sys.executable, "-m", "launch_scripts.inprocess", "--robots", str(ROBOTS)]
+    argv += ["--seed", str(SEED), "--duration", str(DURATION), "--out", str(out)]
+    argv += ["--as-messages", "--arithmetic", "fixed"]
+    subprocess.run(argv, cwd=ROOT, env=_env(), check=True, capture_output=True, timeout=120)
+    with np.load(out) as data:
+        np.testing.assert_array_equal(run.pose, data["pose"])
+        robot, action, votes = (
+            data["decision_robot"],
+            data["decision_action"],
+            data["decision_votes"],
+        )
+    assert len(robot) > 0, "no collision stage happened"
+    for i in range(ROBOTS):
+        ros = run.decisions.get(i)
+        mine = robot == i
+        assert ros is not None and len(ros.action) == mine.sum(), f"robot {i}: stage count"
+        np.testing.assert_array_equal(ros.action, action[mine], err_msg=f"robot {i} actions")
+        np.testing.assert_array_equal(ros.votes, votes[mine], err_msg=f"robot {i} votes")

@@ -232,6 +232,7 @@ def _options(own: list[str]) -> Any:
     parser.add_argument("--ros-config", type=Path, help="ros.yaml (default: packaged)")
     parser.add_argument("--method", help="overrides robot.method.name")
     parser.add_argument("--reward", help="overrides robot.reward.kind")
+    parser.add_argument("--arithmetic", help="overrides robot.ucb.arithmetic (float, fixed)")
     parser.add_argument("--learning", choices=("on", "off"), help="overrides controller.learning")
     parser.add_argument("--policy-in", help="learner state to load; {robot} is replaced by the id")
     parser.add_argument("--policy-out", help="learner state to save; {robot} as for --policy-in")
@@ -255,6 +256,7 @@ def build(options: Any) -> list[ControllerNode]:
     """The nodes the options ask for; hosted robots share one brain unless --no-batch."""
     config = load_robot_config(options.robot_config)
     given = {"method.name": options.method, "reward.kind": options.reward}
+    given["ucb.arithmetic"] = getattr(options, "arithmetic", None)
     config = with_overrides(config, {k: v for k, v in given.items() if v is not None})
     settings = load_ros_config(options.ros_config).controller
     hosted = parse_ids(options.robots) if options.robots else [options.robot_id]
