@@ -87,7 +87,13 @@ PREVIOUS_ROBOT = {
     "council.credit": "executed",
     "ucb.bonus_scale": "range",
 }
-ARGOS_SIMULATOR = {"body_scale": 2.6165}  # argos sensor and pushing are defaults
+ARGOS_SIMULATOR = {"body_scale": 2.6165}
+FIXED_OTHER_READINGS = {
+    "ucb.arithmetic": "fixed",
+    "council.sigma_unit": "step",
+    "council.clear_vote": "heading",
+    "ucb.bonus_scale": "range",
+}  # argos sensor and pushing are defaults
 # (name, world-setting overrides, robots, worlds, first seed): world only
 READING_CASES = [
     ("world-only-previous-4x36", PREVIOUS_WORLD, 36, 4, 1),
@@ -101,6 +107,9 @@ ROBOT_READING_CASES = [
     ("modular-previous-a1-single", "arena1", PREVIOUS_ROBOT, PREVIOUS_WORLD, 36, 1, 0),
     ("modular-heading-a1-batch2", "arena1", {"council.clear_vote": "heading"}, {}, 36, 2, 0),
     ("modular-argos-simulator-a1-batch2", "arena1", {}, ARGOS_SIMULATOR, 36, 2, 0),
+    # ucb.arithmetic: fixed (issue 16): the integer learner and council
+    ("modular-fixed-a1-batch2", "arena1", {"ucb.arithmetic": "fixed"}, {}, 36, 2, 0),
+    ("modular-fixed-step-heading-range-a2", "arena2", FIXED_OTHER_READINGS, {}, 36, 1, 3),
 ]
 
 

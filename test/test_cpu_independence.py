@@ -104,6 +104,7 @@ _SIMULATION = [
     *sorted((ROOT / "sim_world").glob("*.py")),
     *sorted((ROOT / "swarm_rl").glob("*.py")),
     *sorted((ROOT / "swarm_rl" / "learners").glob("*.py")),
+    *sorted((ROOT / "swarm_rl" / "fixedpoint").glob("*.py")),
 ]
 _NOT_SIMULATION = {"render.py", "fmath.py", "testing.py"}
 _DISPATCHED = re.compile(
@@ -161,3 +162,18 @@ def test_golden_digests_under_every_dispatch_setting(env: dict[str, str], tmp_pa
     )
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     assert "digests MATCH" in done.stdout
+
+
+def test_fixed_point_decisions_pinned() -> None:
+    """ucb.arithmetic: fixed (issue 16): a short run's trace, as recorded in 2026-12.
+
+    Integer arithmetic only, so no CPU, numpy build or dispatch level may change a
+    bit of it (the tables are computed once with fmath and np.sqrt, both exact).
+    """
+    from swarm_rl.fixedpoint import trace
+
+    lines = trace.record(
+        robots=12, seeds=(2,), ticks=400, overrides={"council.sigma_unit": "step"}
+    )
+    digest = hashlib.sha256("\n".join(lines).encode()).hexdigest()
+    assert digest == "3a71b9782d7ab1a37cb7d0621ed9909eafc95899f21524dc7f89af3406603d08"

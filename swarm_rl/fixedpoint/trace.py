@@ -40,7 +40,7 @@ def _attach(batch: RobotBatch, per_row: list[list[str]]) -> None:
 
     def traced_decide(stage, learning):
         choice = decide(stage, learning)
-        masks = stage.block.astype(np.int64) @ _BITS
+        masks = stage.block.astype(np.int64) @ _BITS  # exact: integers
         for k, row in enumerate(stage.rows.tolist()):
             fields = (
                 int(learning),
