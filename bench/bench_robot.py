@@ -12,9 +12,15 @@ Prints, with the command line and the machine:
    world alone replaying the same commands (the same world work), side by
    side in one run: CPU us per tick of each, the robot core's share of the
    world's tick, the ratio of the robot-steps/s, and a least-squares split
-   of the world + robots tick into a fixed cost and a cost per robot.
+   of the world + robots tick into a fixed cost and a cost per robot;
+5. the modular method's ``ucb.arithmetic: float`` against ``fixed`` (issue 16),
+   side by side in one run, --worlds worlds of 36 robots batched, learning:
+   robot-steps/s of world + robots (a sweep's work) and of the robot core
+   alone (recorded observations), the best of 3 alternating repeats, and the
+   ratio fixed / float (target: at least 0.90).
 
-Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 3000] [--scaling-only]
+Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 3000]
+       [--scaling-only | --arithmetic-only]
 """
 
 from __future__ import annotations
@@ -40,10 +46,17 @@ ROBOTS = 36
 TWELVE_HOURS = 12 * 3600 * 10  # ticks at 10 Hz
 
 
-def setup(method: str, arena: str, worlds: int, learning: bool = True, robots: int = ROBOTS):
+def setup(
+    method: str,
+    arena: str,
+    worlds: int,
+    learning: bool = True,
+    robots: int = ROBOTS,
+    settings: dict | None = None,
+):
     world_config = load_world_config(arena=arena)
     geometry = ArenaGeometry.from_arena(world_config.arena)
-    config = with_overrides(RobotConfig(), {"method.name": method})
+    config = with_overrides(RobotConfig(), {"method.name": method, **(settings or {})})
     world = WorldBatch(world_config, robots, worlds)
     seeds = list(range(worlds))
     obs, _ = world.reset(seeds=seeds)
@@ -133,6 +146,40 @@ def world_and_robots(method: str, arena: str, worlds: int, ticks: int) -> float:
     return cpu / ticks
 
 
+def arithmetic(arena: str, worlds: int, ticks: int, repeats: int = 3) -> None:
+    """Part 5 (module docstring): float against fixed, alternating, best of `repeats`."""
+    modes = ("float", "fixed")
+    both = {mode: np.inf for mode in modes}
+    core = {mode: np.inf for mode in modes}
+    for _ in range(repeats):
+        for mode in modes:
+            settings = {"ucb.arithmetic": mode}
+            world, robots, obs, config, geometry, seeds = setup(
+                "modular", arena, worlds, settings=settings
+            )
+            recorded = []
+            cpu = time.process_time()
+            for _ in range(ticks):
+                recorded.append(obs)
+                obs, _ = world.step(robots.act(obs))
+            both[mode] = min(both[mode], time.process_time() - cpu)
+            fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS)
+            cpu = time.process_time()
+            for o in recorded:
+                fresh.act(o)
+            core[mode] = min(core[mode], time.process_time() - cpu)
+    steps = worlds * ROBOTS * ticks
+    print(f"modular float vs fixed, {worlds} worlds x {ROBOTS} robots, {ticks} ticks, learning")
+    print(f"(CPU time, best of {repeats} alternating runs):")
+    for name, times in (("world + robots", both), ("robot core alone", core)):
+        rates = {mode: steps / times[mode] for mode in modes}
+        print(
+            f"  {name:16s}: float {rates['float']:,.0f}, fixed {rates['fixed']:,.0f} "
+            f"robot-steps/s; fixed / float = {rates['fixed'] / rates['float']:.3f}"
+            " (target >= 0.90)"
+        )
+
+
 def main(args: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--method", default="modular")
@@ -141,8 +188,15 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--ticks", type=int, default=3000)
     parser.add_argument("--full-12h", action="store_true", help="run the 12 hours in full")
     parser.add_argument("--scaling-only", action="store_true", help="only part 4")
+    parser.add_argument("--arithmetic-only", action="store_true", help="only part 5")
     opts = parser.parse_args(args)
     print(describe())
+    print(
+        "command: python bench/bench_robot.py " + " ".join(sys.argv[1:] if args is None else args)
+    )
+    if opts.arithmetic_only:
+        arithmetic(opts.arena, opts.worlds, opts.ticks)
+        return 0
     if opts.scaling_only:
         scaling(opts.method, opts.arena, opts.ticks)
         return 0
@@ -160,6 +214,7 @@ def main(args: list[str] | None = None) -> int:
             f"ticks): {per_tick * TWELVE_HOURS:.0f} s CPU (target: under 180 s)"
         )
     scaling(opts.method, opts.arena, opts.ticks)
+    arithmetic(opts.arena, opts.worlds, max(300, opts.ticks // opts.worlds))
     return 0
 
 

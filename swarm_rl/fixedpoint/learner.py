@@ -25,6 +25,20 @@ DISTANCE = np.minimum(_STEPS, _DIRECTIONS - _STEPS)
 """(8, 8) circular distance in 45-degree steps between a vote and a direction."""
 
 
+_INV_SQRT_COUNTS = inv_sqrt_q(np.arange(COUNT_MAX + 1))
+"""inv_sqrt_q(count) for every count (0 -> 0): the function's own values, looked up."""
+_ROOTS = [np.zeros(0, dtype=np.int64)]  # sqrt_q(2 ln_q(n)) for n < len, grown by doubling
+
+
+def bonus_root(n: np.ndarray) -> np.ndarray:
+    """L = sqrt_q(2 ln_q(n)) for sums of counts n >= 1: the exact functions' values, cached."""
+    top = int(n.max(initial=1))
+    if top >= len(_ROOTS[0]):
+        size = 1 << top.bit_length()
+        _ROOTS[0] = sqrt_q(2 * ln_q(np.arange(1, size + 1)))  # index n - 1
+    return _ROOTS[0][n - 1]
+
+
 def reward_rate(
     kind: str, c_ms: np.ndarray, p_ms: np.ndarray, n: np.ndarray, alpha_q: int, beta_q: int
 ) -> np.ndarray:
@@ -142,17 +156,18 @@ class FixedCTUCB1:
         in the cyclic order offset, offset + 1, ... (Decision step 2).
         """
         cells = rows * self._robot_stride + self._learner_offset[learners] + states
-        value = self.values.reshape(-1, self._arms)[cells].astype(np.int64)  # (K, A)
-        count = self.counts.reshape(-1, self._arms)[cells].astype(np.int64)
+        value = self.values.reshape(-1, self._arms)[cells]  # (K, A) int32
+        count = self.counts.reshape(-1, self._arms)[cells]  # uint16
         tried = count > 0
         if greedy:
             key = np.where(tried, value, -_BIG)
         else:
-            n = np.maximum(np.add.reduce(count, axis=1), 1)
+            n = np.maximum(np.add.reduce(count, axis=1, dtype=np.int64), 1)
             a = (self.scale[rows].astype(np.int64) * self.exploration_q) >> 16
-            b = (a * sqrt_q(2 * ln_q(n))) >> 16
-            bonus = (b[:, None] * inv_sqrt_q(count)) >> 16
-            key = np.where(tried, value + bonus, _BIG)
+            b = (a * bonus_root(n)) >> 16
+            bonus = (b[:, None] * _INV_SQRT_COUNTS[count]) >> 16  # 64-bit products
+            bonus += value
+            key = np.where(tried, bonus, _BIG)
         return _first_largest(key, offsets)
 
     def update(

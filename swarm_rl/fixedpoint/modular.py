@@ -100,7 +100,7 @@ class FixedModular:
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         """Decision steps 1-4 for the robots of `stage`."""
         r1, r2 = self.learner.draws(stage.rows).T
-        votes = np.repeat(self.clear_votes, len(stage.rows), axis=0).astype(np.int64)
+        votes = np.repeat(self.clear_votes, len(stage.rows), axis=0)
         robot, sensor = stage.block.nonzero()
         if robot.size:
             offsets = (r1[robot] >> _SHIFTS[sensor]) & 7
