@@ -86,3 +86,12 @@ def test_a_control_period_of_no_whole_ms_is_refused(period):
     with pytest.raises(ValueError, match="whole number of ms"):
         control_period_ms(period)
     assert control_period_ms(0.1) == 100 and control_period_ms(0.05) == 50
+
+
+def test_isqrt_int64_path_equals_the_uint64_path():
+    x = np.random.default_rng(2).integers(0, 2**62, 50_000)
+    edges = [r * r + d for r in (2**31 - 1, 2**31, 3037000499) for d in (-1, 0, 1)]
+    x = np.concatenate([x, [v for v in edges if v < 2**62]])
+    assert [int(v) for v in arith.isqrt(x)] == [math.isqrt(int(v)) for v in x]
+    q = np.random.default_rng(3).integers(0, 2**46, 20_000)
+    assert [int(v) for v in arith.sqrt_q(q)] == [math.isqrt(int(v) << 16) for v in q]

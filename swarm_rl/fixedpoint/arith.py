@@ -89,7 +89,10 @@ def isqrt(x: np.ndarray) -> np.ndarray:
     answer; one integer correction each way makes it exact on any CPU.
     Returns uint64.
     """
-    x = np.asarray(x).astype(np.uint64)
+    x = np.asarray(x)
+    if x.dtype == np.int64 and x.size and x.max() < (1 << 62):
+        return _isqrt_int64(x).astype(np.uint64)
+    x = x.astype(np.uint64)
     top = np.uint64(0xFFFFFFFF)
     r = np.minimum(np.floor(np.sqrt(x.astype(np.float64))), 4294967295.0).astype(np.uint64)
     r = np.where(r * r > x, r - np.uint64(1), r)  # r <= 2^32 - 1: r * r does not wrap
@@ -97,9 +100,19 @@ def isqrt(x: np.ndarray) -> np.ndarray:
     return np.where((r < top) & (up * up <= x), up, r)
 
 
+def _isqrt_int64(x: np.ndarray) -> np.ndarray:
+    """isqrt of int64 0 <= x < 2^62 in int64 (r <= 2^31: (r + 1)^2 does not overflow)."""
+    r = np.sqrt(x.astype(np.float64)).astype(np.int64)  # non-negative: truncation is floor
+    r -= r * r > x
+    r += (r + 1) * (r + 1) <= x
+    return r
+
+
 def sqrt_q(x: np.ndarray) -> np.ndarray:
     """The Q16.16 square root of Q16.16 x >= 0: isqrt(x << 16), int64."""
     x = np.asarray(x, dtype=np.int64)
+    if x.size and x.max() < (1 << 46):
+        return _isqrt_int64(x << 16)
     return isqrt(x.astype(np.uint64) << np.uint64(16)).astype(np.int64)
 
 

@@ -46,11 +46,10 @@ def draw(state: np.ndarray, inc: np.ndarray, rows: np.ndarray, count: int) -> np
 
     `state` (B,) is advanced in place; `inc` (B,) is the generators' increments.
     """
-    old = state[rows]
     add = inc[rows]
-    out = np.empty((len(rows), count), dtype=np.int64)
-    for k in range(count):
-        out[:, k] = output(old).astype(np.int64)
-        old = old * MULTIPLIER + add
-    state[rows] = old
-    return out
+    olds = np.empty((len(rows), count), dtype=np.uint64)
+    olds[:, 0] = state[rows]
+    for k in range(1, count):
+        olds[:, k] = olds[:, k - 1] * MULTIPLIER + add
+    state[rows] = olds[:, -1] * MULTIPLIER + add
+    return output(olds).astype(np.int64)  # all outputs in one pass
