@@ -95,3 +95,11 @@ def test_isqrt_int64_path_equals_the_uint64_path():
     assert [int(v) for v in arith.isqrt(x)] == [math.isqrt(int(v)) for v in x]
     q = np.random.default_rng(3).integers(0, 2**46, 20_000)
     assert [int(v) for v in arith.sqrt_q(q)] == [math.isqrt(int(v) << 16) for v in q]
+
+
+def test_tdiv_positive_is_tdiv_for_positive_divisors():
+    rng = np.random.default_rng(4)
+    a = np.concatenate([rng.integers(-(2**40), 2**40, 20_000), [-7, -6, -1, 0, 1, 6, 7]])
+    b = np.concatenate([rng.integers(1, 2**20, 20_000), [2, 3, 7, 5, 7, 3, 7]])
+    assert np.array_equal(arith.tdiv_positive(a, b), arith.tdiv(a, b))
+    assert arith.tdiv_positive(np.array([-7, 7]), np.array([2, 2])).tolist() == [-3, 3]

@@ -122,3 +122,8 @@ def tdiv(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     b = np.asarray(b, dtype=np.int64)
     q = np.abs(a) // np.abs(b)
     return np.where((a < 0) != (b < 0), -q, q)
+
+
+def tdiv_positive(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """`tdiv` for divisors b > 0 (durations, counts), cheaper: ceil for a < 0, floor else."""
+    return (a + (a < 0) * (b - 1)) // b

@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import pcg32
-from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_q, tdiv
+from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_q
+from .arith import tdiv_positive as tdiv  # every divisor here is > 0
 
 BONUS_SCALES = ("range", "std")
 REWARDS = ("delta", "omega", "ei")
@@ -181,11 +182,11 @@ class FixedCTUCB1:
         flat = (rows[:, None] * self._robot_stride + self._learner_offset + states) * self._arms
         flat = flat + arms
         values, counts = self.values.reshape(-1), self.counts.reshape(-1)
-        old = values[flat].astype(np.int64)
-        pulls = counts[flat].astype(np.int64)
+        old = values[flat]  # int32: x - old and the product below are int64
+        pulls = counts[flat]  # uint16
         x = rate[:, None]
         values[flat] = np.where(pulls == 0, x, old + ((self.rate_q * (x - old)) >> 16))
-        counts[flat] = np.minimum(pulls + 1, COUNT_MAX)
+        counts[flat] = np.minimum(pulls, COUNT_MAX - 1) + 1  # saturates at 65535, in uint16
         self._update_scale(rows, rate)
 
     def _update_scale(self, rows: np.ndarray, x: np.ndarray) -> None:
@@ -198,8 +199,8 @@ class FixedCTUCB1:
             spread = high.astype(np.int64) - low
             self.scale[rows] = np.where(spread > 0, spread, ONE)
             return
-        n = a["stat_n"][rows].astype(np.int64) + 1
-        mean = a["stat_mean"][rows].astype(np.int64)
+        n = a["stat_n"][rows] + 1  # uint32, int64 below (x is int64)
+        mean = a["stat_mean"][rows]
         d = x - mean
         mean = mean + tdiv(d, n)
         m2 = a["stat_m2"][rows] + ((d * (x - mean)) >> 16)
