@@ -14,7 +14,8 @@ no pickled objects) holding
   ``config`` (the full robot configuration, for provenance);
 - ``learner/<name>``: the learner's tables, first axis the B robots (CT-UCB1:
   values, counts, rate_min, rate_max; R-learning: values, rho; CT Q-learning:
-  values);
+  values; the fixed-point CT-UCB1: values, counts, scale, its bonus
+  statistics and its PCG32's pcg_state and pcg_inc);
 - ``runtime/<name>`` (optional): the foraging and stage state, to resume a
   run exactly where it stopped.
 
