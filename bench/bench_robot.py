@@ -169,7 +169,7 @@ def arithmetic(arena: str, worlds: int, ticks: int, repeats: int = 3) -> None:
                 fresh.act(o)
             core[mode] = min(core[mode], time.process_time() - cpu)
     steps = worlds * ROBOTS * ticks
-    print(f"modular float vs fixed, {worlds} worlds x {ROBOTS} robots, {ticks} ticks, learning")
+    print(f"modular float vs fixed, {worlds} world(s) x {ROBOTS} robots, {ticks} ticks, learning")
     print(f"(CPU time, best of {repeats} alternating runs):")
     for name, times in (("world + robots", both), ("robot core alone", core)):
         rates = {mode: steps / times[mode] for mode in modes}
@@ -191,9 +191,6 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--arithmetic-only", action="store_true", help="only part 5")
     opts = parser.parse_args(args)
     print(describe())
-    print(
-        "command: python bench/bench_robot.py " + " ".join(sys.argv[1:] if args is None else args)
-    )
     if opts.arithmetic_only:
         arithmetic(opts.arena, opts.worlds, opts.ticks)
         return 0

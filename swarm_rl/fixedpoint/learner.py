@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..learners.common import argmax_rotated
 from . import pcg32
 from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_q
 from .arith import tdiv_positive as tdiv  # every divisor here is > 0
@@ -49,7 +50,8 @@ def reward_rate(
     tau = c + p
     if kind == "delta":
         n = np.asarray(n, dtype=np.int64)
-        u = (beta_q * p - alpha_q * c - (n - 1) * (alpha_q + beta_q) * c) >> 16
+        # beta p - alpha c - (n - 1)(alpha + beta) c, the same integer with fewer steps
+        u = (beta_q * p - (alpha_q + (n - 1) * (alpha_q + beta_q)) * c) >> 16
         return tdiv(u << 16, tau)
     if kind == "omega":
         return tdiv((p - c) << 16, tau)
@@ -58,13 +60,18 @@ def reward_rate(
     raise ValueError(f"reward kind must be one of {REWARDS}, got {kind!r}")
 
 
-def council(votes: np.ndarray, weights: np.ndarray, r2: np.ndarray) -> tuple:
+def council_rows(weights: np.ndarray) -> np.ndarray:
+    """(8, 8) int64: row d is what one vote for direction d adds to each F_i, W[dist(d, i)]."""
+    return np.asarray(weights, dtype=np.int64)[DISTANCE]
+
+
+def council(votes: np.ndarray, rows: np.ndarray, r2: np.ndarray) -> tuple:
     """The council's F (M, 8) int64 and action (M,) from votes (M, L) and draws r2 (M,).
 
-    F_i = sum over l of W[dist(vote_l, i)]; T = sum F_i; u = (r2 T) >> 32; the
-    action is the smallest i with F_0 + ... + F_i > u (Decision steps 3-4).
+    F_i = sum over l of W[dist(vote_l, i)] (`rows` = `council_rows(W)`); T = sum F_i;
+    u = (r2 T) >> 32; the action is the smallest i with F_0 + ... + F_i > u
+    (Decision steps 3-4).
     """
-    rows = weights[DISTANCE]  # (8, 8): what one vote for d adds to each direction
     fused = np.add.reduce(rows[votes.T], axis=0)
     cdf = np.add.accumulate(fused, axis=1)
     u = (r2 * cdf[:, -1]) >> 32
@@ -169,7 +176,8 @@ class FixedCTUCB1:
             bonus = (b[:, None] * _INV_SQRT_COUNTS[count]) >> 16  # 64-bit products
             bonus += value
             key = np.where(tried, bonus, _BIG)
-        return _first_largest(key, offsets)
+        # the first largest key in the cyclic order offset, offset + 1, ...
+        return argmax_rotated(key, offsets)
 
     def update(
         self, rows: np.ndarray, states: np.ndarray, arms: np.ndarray, rate: np.ndarray
@@ -207,11 +215,3 @@ class FixedCTUCB1:
         a["stat_n"][rows], a["stat_mean"][rows], a["stat_m2"][rows] = n, mean, m2
         sd = sqrt_q(m2 // n)  # m2 >= 0, n > 0: floor is truncation
         self.scale[rows] = np.where(sd > 0, 2 * sd, ONE)
-
-
-def _first_largest(key: np.ndarray, offsets: np.ndarray) -> np.ndarray:
-    """Per row of key (K, A): the first index of the largest entry, counting from `offsets`."""
-    arms = key.shape[1]
-    order = (np.arange(arms)[None, :] - offsets[:, None]) % arms  # each index's place
-    best = key == np.maximum.reduce(key, axis=1, keepdims=True)
-    return np.where(best, order, arms).argmin(axis=1)

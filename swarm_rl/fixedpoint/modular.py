@@ -18,7 +18,7 @@ from .. import actions
 from ..methods import Choice, StageInput, Transition
 from ..states import SENSORS, STATES_PER_SENSOR
 from .arith import kernel_q, quantise
-from .learner import FixedCTUCB1, council, reward_rate
+from .learner import FixedCTUCB1, council, council_rows, reward_rate
 
 if TYPE_CHECKING:
     from ..config import RobotConfig
@@ -94,7 +94,7 @@ class FixedModular:
         self.learner = FixedCTUCB1(
             robots, SENSORS, s.states, SENSORS, s.rate_q, s.exploration_q, s.bonus_scale
         )
-        self.weights = np.array(s.weights, dtype=np.int64)
+        self.council_rows = council_rows(s.weights)
         self.clear_votes = _OWN_DIRECTION if s.clear_vote == "sector" else _AHEAD
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
@@ -111,7 +111,7 @@ class FixedModular:
                 offsets,
                 greedy=not learning,
             )
-        fused, action = council(votes, self.weights, r2)
+        fused, action = council(votes, self.council_rows, r2)
         dist = fused / np.add.reduce(fused, axis=1, keepdims=True).astype(np.float64)
         heading = actions.vectorial_heading(action)
         return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)

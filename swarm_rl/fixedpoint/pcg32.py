@@ -12,7 +12,6 @@ import numpy as np
 MULTIPLIER = np.uint64(6364136223846793005)
 SEED_KEY = 2
 """Spawn key of the learner's stream: the world's is 0, the robot stream's 1."""
-_MASK32 = np.uint64(0xFFFFFFFF)
 
 
 def seed_pair(seed: int, robot: int) -> tuple[int, int]:
@@ -34,11 +33,10 @@ def srandom(initstate: np.ndarray, initseq: np.ndarray) -> tuple[np.ndarray, np.
 
 
 def output(old: np.ndarray) -> np.ndarray:
-    """The 32-bit output (as uint64) of states `old` (uint64 arrays): XSH-RR."""
-    shifted = (((old >> np.uint64(18)) ^ old) >> np.uint64(27)) & _MASK32
-    rot = old >> np.uint64(59)
-    left = (np.uint64(32) - rot) & np.uint64(31)
-    return ((shifted >> rot) | (shifted << left)) & _MASK32
+    """The 32-bit outputs (uint32) of states `old` (uint64 arrays): XSH-RR."""
+    shifted = (((old >> np.uint64(18)) ^ old) >> np.uint64(27)).astype(np.uint32)  # mod 2^32
+    rot = (old >> np.uint64(59)).astype(np.uint32)
+    return (shifted >> rot) | (shifted << ((np.uint32(32) - rot) & np.uint32(31)))
 
 
 def draw(state: np.ndarray, inc: np.ndarray, rows: np.ndarray, count: int) -> np.ndarray:
