@@ -109,3 +109,35 @@ def test_one_robot_alone_decides_as_in_the_batch_in_a_world():
     for row, robot in alone.items():
         for name, array in robot.learner_arrays().items():
             assert np.array_equal(array[0], batch.learner_arrays()[name][row]), name
+
+
+def test_save_and_resume_mid_run_is_the_uninterrupted_run(tmp_path):
+    """Fixed mode in a world: save at tick 260 (PCG32 state included), resume, same future."""
+    config = trace.fixed_config({"ucb.bonus_scale": "range"})
+    world_config = load_world_config(arena="arena1")
+    geometry = ArenaGeometry.from_arena(world_config.arena)
+    world = WorldBatch(world_config, 12, 2)
+    obs, _ = world.reset(seeds=[7, 8])
+    straight = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
+    observations = []
+    for _ in range(520):
+        observations.append(obs)
+        obs, _ = world.step(straight.act(obs))
+        if len(observations) == 260:
+            straight.save(tmp_path / "mid.npz")
+            saved_tables = {k: v.copy() for k, v in straight.learner_arrays().items()}
+    resumed = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
+    resumed.load(tmp_path / "mid.npz")
+    for name, array in resumed.learner_arrays().items():
+        assert np.array_equal(array, saved_tables[name]), name
+    replay = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
+    for o in observations[:260]:
+        replay.act(o)
+    decided = 0
+    for o in observations[260:]:
+        a, b = resumed.act(o), replay.act(o)
+        assert np.array_equal(a.angular, b.angular) and np.array_equal(a.linear, b.linear)
+        decided += 0 if replay.decisions is None else len(replay.decisions)
+    assert decided > 50
+    for name, array in straight.learner_arrays().items():
+        assert np.array_equal(array, resumed.learner_arrays()[name]), name
