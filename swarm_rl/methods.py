@@ -150,7 +150,8 @@ class Method:
     """Named settings (key -> value overrides) that change the learner's tables; the
     memory table and the conformance checks cover each (modular: ``fixed``)."""
     generator_arrays: ClassVar[tuple[str, ...]] = ()
-    """Learner arrays that are a random generator's state: they move with learning off."""
+    """Learner arrays that are a random generator's state: they move with learning off,
+    and a policy-only load leaves them (each robot keeps its own generator)."""
 
     @classmethod
     def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
@@ -218,7 +219,7 @@ class ModularMethod(Method):
     state_name = None
     sections: ClassVar[dict[str, type[Config]]] = {"ucb": UCBConfig, "council": CouncilConfig}
     variants: ClassVar[dict[str, dict]] = {"fixed": {"ucb.arithmetic": "fixed"}}
-    generator_arrays: ClassVar[tuple[str, ...]] = ("pcg_state",)
+    generator_arrays: ClassVar[tuple[str, ...]] = ("pcg_state", "pcg_inc")
 
     @classmethod
     def layouts(cls, variant: str | None = None) -> dict[str, Layout]:

@@ -162,7 +162,9 @@ def load(
 
     ``policy_only=True``: only the learner tables; `rows` (B,) then says
     which file row each of this batch's robots takes (e.g. ``rows=[3]``
-    puts robot 3's learned policy on a single robot).
+    puts robot 3's learned policy on a single robot). A learner's own random
+    generator (the method's `generator_arrays`) is not policy: each robot
+    keeps its own.
     """
     header, data = read(path)
     _check_compatible(batch, header, path)
@@ -180,7 +182,8 @@ def load(
     if not policy_only:
         _check_resume(batch, header, data, rows, path)
     for name, target in learner.items():
-        target[...] = data[f"learner/{name}"][source]
+        if not (policy_only and name in batch.method.generator_arrays):
+            target[...] = data[f"learner/{name}"][source]
     if not policy_only:
         for name, target in batch.runtime.items():
             target[...] = data[f"runtime/{name}"]

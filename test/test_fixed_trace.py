@@ -141,3 +141,18 @@ def test_save_and_resume_mid_run_is_the_uninterrupted_run(tmp_path):
     assert decided > 50
     for name, array in straight.learner_arrays().items():
         assert np.array_equal(array, resumed.learner_arrays()[name]), name
+
+
+def test_a_policy_only_load_keeps_each_robots_own_generator(tmp_path):
+    config = trace.fixed_config()
+    geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
+    trained = RobotBatch.for_worlds(config, geometry, [4], 6)
+    trained.learner_arrays()["values"][:] = 7  # stand-in for a learned policy
+    trained.learner_arrays()["pcg_state"][:] = 12345
+    trained.save(tmp_path / "policy.npz")
+    robot = RobotBatch(config, geometry, [9], [2])
+    own = {k: robot.learner_arrays()[k].copy() for k in ("pcg_state", "pcg_inc")}
+    robot.load(tmp_path / "policy.npz", policy_only=True, rows=[3])
+    assert (robot.learner_arrays()["values"] == 7).all()
+    for name, array in own.items():
+        assert np.array_equal(robot.learner_arrays()[name], array), name
