@@ -103,3 +103,21 @@ def test_tdiv_positive_is_tdiv_for_positive_divisors():
     b = np.concatenate([rng.integers(1, 2**20, 20_000), [2, 3, 7, 5, 7, 3, 7]])
     assert np.array_equal(arith.tdiv_positive(a, b), arith.tdiv(a, b))
     assert arith.tdiv_positive(np.array([-7, 7]), np.array([2, 2])).tolist() == [-3, 3]
+
+
+def test_sqrt_q_below_2_36_by_float_alone_is_exact():
+    # below 2^52, floor(sqrt(y)) in float64 is exact: check every square boundary's
+    # neighbours near the top, where the margin is thinnest, and random values
+    k = np.arange(2**26 - 3000, 2**26, dtype=np.int64)
+    y = np.concatenate([k * k - 1, k * k, k * k + 1])
+    assert np.array_equal(
+        np.sqrt(y.astype(np.float64)).astype(np.int64), [math.isqrt(int(v)) for v in y]
+    )
+    x = y >> 16  # sqrt_q's inputs whose x << 16 lies just below or at k^2
+    x = np.concatenate([x, np.random.default_rng(6).integers(0, 2**36, 50_000), [0, 1, 2**36 - 1]])
+    assert [int(v) for v in arith.sqrt_q(x)] == [math.isqrt(int(v) << 16) for v in x]
+    k = np.arange(1, 2**26, 997, dtype=np.int64)
+    y = np.concatenate([k * k - 1, k * k])
+    assert np.array_equal(
+        np.sqrt(y.astype(np.float64)).astype(np.int64), [math.isqrt(int(v)) for v in y]
+    )

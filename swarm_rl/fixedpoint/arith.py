@@ -111,7 +111,12 @@ def _isqrt_int64(x: np.ndarray) -> np.ndarray:
 def sqrt_q(x: np.ndarray) -> np.ndarray:
     """The Q16.16 square root of Q16.16 x >= 0: isqrt(x << 16), int64."""
     x = np.asarray(x, dtype=np.int64)
-    if x.size and x.max() < (1 << 46):
+    top = x.max(initial=0)
+    if top < (1 << 36):
+        # x * 65536 < 2^52 is exact in float64, and below 2^52 the floor of the
+        # correctly rounded sqrt is the integer square root (no correction needed)
+        return np.sqrt(x * 65536.0).astype(np.int64)
+    if top < (1 << 46):
         return _isqrt_int64(x << 16)
     return isqrt(x.astype(np.uint64) << np.uint64(16)).astype(np.int64)
 
