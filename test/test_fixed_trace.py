@@ -58,6 +58,23 @@ def test_a_short_batched_run_replays_through_the_reference(readings):
     assert learning == {"0", "1"}  # learning and greedy decisions both covered
 
 
+@pytest.mark.parametrize(
+    "settings",
+    [
+        {"reward.kind": "omega", "council.credit": "executed"},
+        {"reward.kind": "ei", "ucb.bonus_scale": "range"},
+        {"method.state": "extended", "council.sigma_unit": "step"},
+        {"ucb.exploration": 0.37, "ucb.rate": 0.25, "reward.alpha": 0.6, "reward.beta": 1.7},
+    ],
+    ids=["omega-executed", "ei-range", "extended-step", "other-constants"],
+)
+def test_the_other_rewards_credits_and_constants_replay_too(settings):
+    records = trace.record(
+        robots=12, seeds=(4,), ticks=400, learning_ticks=300, overrides=settings
+    )
+    assert _check(records) > 150
+
+
 READINGS = list(itertools.product(("sector", "heading"), ("deg", "step"), ("std", "range")))
 
 
