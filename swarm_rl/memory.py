@@ -88,6 +88,8 @@ def report() -> str:
     lines = [
         "Learner state per robot (this implementation: float64 values, int64 counts;",
         "compact: 4-byte values, 2-byte counts), against the RAM of the paper's Table 1.",
+        "*/fixed: ucb.arithmetic fixed, stored as a microcontroller keeps it (int32 values,",
+        "uint16 counts, the bonus statistics and the PCG32 state: docs/model.md).",
         "",
         f"{'method':24s} {'state':14s} {'states':>11s} {'entries':>12s} "
         f"{'bytes here':>11s} {'compact':>10s}",
