@@ -1,0 +1,278 @@
+/*
+ * swarm_learner.c - the fixed-point modular learner; the rules, step by step,
+ * are docs/model.md "The fixed-point modular learner" (numbers in comments
+ * refer to its Decision and Update lists).
+ *
+ * Shifts: every reduction of a product is an arithmetic right shift of a
+ * signed 64-bit value (gcc and avr-gcc shift signed types arithmetically, as
+ * the spec requires). Left shifts of possibly negative values are written
+ * as multiplications (a left shift of a negative value is undefined in C).
+ */
+#include "swarm_learner.h"
+
+#include <string.h>
+
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define SL_TABLE_ATTR PROGMEM
+#define SL_READ_U16(p) pgm_read_word(p)
+#define SL_READ_U32(p) pgm_read_dword(p)
+#else
+#define SL_TABLE_ATTR
+#define SL_READ_U16(p) (*(p))
+#define SL_READ_U32(p) (*(p))
+#endif
+#include "swarm_tables.h"
+
+#define SL_ONE 65536L
+#define SL_KEY_MAX INT64_MAX /* an untried arm while learning */
+#define SL_KEY_MIN INT64_MIN /* an untried arm while greedy */
+
+/* ---- the generator: O'Neill's pcg32_random_r (XSH-RR 64/32) ---- */
+uint32_t sl_pcg32_next(sl_pcg32 *rng)
+{
+    uint64_t old = rng->state;
+    uint32_t xorshifted = (uint32_t)(((old >> 18) ^ old) >> 27);
+    uint8_t rot = (uint8_t)(old >> 59);
+    rng->state = old * 6364136223846793005ULL + rng->inc;
+    return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+}
+
+/* ---- arithmetic helpers ---- */
+int32_t sl_ln_q(uint32_t n)
+{
+    uint8_t k = 0;
+    uint32_t i;
+    while ((n >> k) > 1u) {
+        k++;
+    }
+    i = (k <= 8) ? ((n << (8 - k)) - 256u) : ((n >> (k - 8)) - 256u);
+    return (int32_t)k * (int32_t)LN2_Q + (int32_t)SL_READ_U16(&LN[i]);
+}
+
+uint32_t sl_inv_sqrt_q(uint16_t n)
+{
+    uint16_t m = n;
+    uint8_t j = 0;
+    while (m >= 256u) {
+        m >>= 2;
+        j++;
+    }
+    return SL_READ_U32(&INV_SQRT[m]) >> j;
+}
+
+uint32_t sl_isqrt(uint64_t x)
+{
+    uint64_t res = 0;
+    uint64_t bit = 1ULL << 62;
+    while (bit > x) {
+        bit >>= 2;
+    }
+    while (bit != 0) {
+        if (x >= res + bit) {
+            x -= res + bit;
+            res = (res >> 1) + bit;
+        } else {
+            res >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)res;
+}
+
+/* Q16.16 square root of a Q16.16 x >= 0. */
+static uint32_t sqrt_q(uint64_t x)
+{
+    return sl_isqrt(x << 16);
+}
+
+/* C99 '/' truncates toward zero, as tdiv requires. */
+static int64_t tdiv(int64_t a, int64_t b)
+{
+    return a / b;
+}
+
+/* ---- initialisation ---- */
+void sl_init(sl_learner *learner, const sl_config *config, uint64_t initstate, uint64_t initseq)
+{
+    memset(learner, 0, sizeof *learner);
+    learner->cfg = *config;
+    learner->x_min = INT32_MAX;
+    learner->x_max = INT32_MIN;
+    learner->scale_q = (int32_t)SL_ONE;
+    /* pcg32_srandom_r */
+    learner->rng.state = 0;
+    learner->rng.inc = (initseq << 1) | 1u;
+    (void)sl_pcg32_next(&learner->rng);
+    learner->rng.state += initstate;
+    (void)sl_pcg32_next(&learner->rng);
+}
+
+/* ---- decision ---- */
+
+/* Decision 2: learner l's vote in state s, cyclic tie-break from offset. */
+static uint8_t choose_arm(const sl_learner *learner, uint8_t l, uint8_t s, uint8_t offset,
+                          uint8_t learning)
+{
+    const int32_t *value = learner->value[l][s];
+    const uint16_t *count = learner->count[l][s];
+    int64_t best_key = 0;
+    int64_t b = 0;
+    uint8_t best = offset;
+    uint8_t k;
+
+    if (learning) {
+        uint32_t n = 0;
+        for (k = 0; k < SL_ARMS; k++) {
+            uint8_t a = (uint8_t)((offset + k) & 7u);
+            if (count[a] == 0) {
+                return a; /* the first untried arm: key +infinity */
+            }
+            n += count[a];
+        }
+        {
+            int64_t A = ((int64_t)learner->scale_q * learner->cfg.exploration_q) >> 16;
+            int64_t L = (int64_t)sqrt_q((uint64_t)(2 * (int64_t)sl_ln_q(n)));
+            b = (A * L) >> 16;
+        }
+    }
+    for (k = 0; k < SL_ARMS; k++) {
+        uint8_t a = (uint8_t)((offset + k) & 7u);
+        int64_t key;
+        if (learning) {
+            key = (int64_t)value[a] + ((b * (int64_t)sl_inv_sqrt_q(count[a])) >> 16);
+        } else {
+            key = count[a] > 0 ? (int64_t)value[a] : SL_KEY_MIN;
+        }
+        if (k == 0 || key > best_key) {
+            best_key = key;
+            best = a;
+        }
+    }
+    return best;
+}
+
+static uint8_t circular_distance(uint8_t a, uint8_t b)
+{
+    uint8_t d = (uint8_t)(a > b ? a - b : b - a);
+    return (uint8_t)(d < 8u - d ? d : 8u - d);
+}
+
+uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_t block_mask,
+                  uint8_t learning, uint8_t votes_out[SL_LEARNERS])
+{
+    uint32_t r1 = sl_pcg32_next(&learner->rng); /* 1. */
+    uint32_t r2 = sl_pcg32_next(&learner->rng);
+    uint32_t f[SL_ARMS];
+    uint32_t total = 0;
+    uint32_t cumulative = 0;
+    uint32_t u;
+    uint8_t l;
+    uint8_t i;
+    uint8_t action = SL_ARMS - 1;
+
+    for (l = 0; l < SL_LEARNERS; l++) { /* 2. */
+        uint8_t s = states[l] < SL_STATES ? states[l] : (uint8_t)(SL_STATES - 1);
+        uint8_t vote;
+        learner->states[l] = s;
+        if (!(block_mask & (1u << l))) {
+            vote = learner->cfg.clear_vote == SL_CLEAR_SECTOR ? l : 0;
+        } else {
+            uint8_t offset = (uint8_t)((r1 >> (3 * l)) & 7u);
+            vote = choose_arm(learner, l, s, offset, learning);
+        }
+        learner->votes[l] = vote;
+        if (votes_out) {
+            votes_out[l] = vote;
+        }
+    }
+    for (i = 0; i < SL_ARMS; i++) { /* 3. */
+        uint32_t fi = 0;
+        for (l = 0; l < SL_LEARNERS; l++) {
+            fi += learner->cfg.kernel[circular_distance(learner->votes[l], i)];
+        }
+        f[i] = fi;
+        total += fi;
+    }
+    u = (uint32_t)(((uint64_t)r2 * total) >> 32); /* 4. */
+    for (i = 0; i < SL_ARMS; i++) {
+        cumulative += f[i];
+        if (cumulative > u) {
+            action = i;
+            break;
+        }
+    }
+    learner->action = action; /* 5. */
+    learner->valid = 1;
+    return action;
+}
+
+/* ---- update ---- */
+
+/* Update 2: the reward rate x, Q16.16. */
+static int32_t reward_rate(const sl_config *cfg, uint32_t c, uint32_t p, uint16_t n)
+{
+    int64_t tau = (int64_t)c + p;
+    int64_t u;
+    if (cfg->reward == SL_REWARD_DELTA) {
+        u = ((int64_t)cfg->beta_q * p - (int64_t)cfg->alpha_q * c -
+             ((int64_t)n - 1) * ((int64_t)cfg->alpha_q + cfg->beta_q) * c) >>
+            16;
+        return (int32_t)tdiv(u * SL_ONE, tau);
+    }
+    if (cfg->reward == SL_REWARD_OMEGA) {
+        u = (int64_t)p - c;
+        return (int32_t)tdiv(u * SL_ONE, tau);
+    }
+    return (int32_t)(-(((int64_t)c * SL_ONE) / tau)); /* ei */
+}
+
+static void update_scale(sl_learner *learner, int32_t x)
+{
+    if (learner->cfg.bonus_scale == SL_BONUS_RANGE) {
+        int64_t spread;
+        if (x < learner->x_min) {
+            learner->x_min = x;
+        }
+        if (x > learner->x_max) {
+            learner->x_max = x;
+        }
+        spread = (int64_t)learner->x_max - learner->x_min;
+        learner->scale_q = spread > 0 ? (int32_t)spread : (int32_t)SL_ONE;
+    } else {
+        int64_t d;
+        uint32_t sd;
+        learner->n_s += 1;
+        d = (int64_t)x - learner->mean;
+        learner->mean = (int32_t)(learner->mean + tdiv(d, learner->n_s));
+        learner->m2 += (d * ((int64_t)x - learner->mean)) >> 16;
+        sd = sqrt_q((uint64_t)(learner->m2 / (int64_t)learner->n_s));
+        learner->scale_q = sd > 0 ? (int32_t)(2 * (int64_t)sd) : (int32_t)SL_ONE;
+    }
+}
+
+int sl_learn(sl_learner *learner, uint32_t c_ms, uint32_t p_ms, uint16_t n)
+{
+    int32_t x;
+    uint8_t l;
+    if (!learner->valid || (uint64_t)c_ms + p_ms == 0) {
+        return -1;
+    }
+    x = reward_rate(&learner->cfg, c_ms, p_ms, n); /* 1., 2. */
+    for (l = 0; l < SL_LEARNERS; l++) {           /* 3. */
+        uint8_t a = learner->cfg.credit == SL_CREDIT_VOTE ? learner->votes[l] : learner->action;
+        int32_t *value = &learner->value[l][learner->states[l]][a];
+        uint16_t *count = &learner->count[l][learner->states[l]][a];
+        if (*count == 0) {
+            *value = x;
+        } else {
+            *value = (int32_t)(*value +
+                               (((int64_t)learner->cfg.rate_q * ((int64_t)x - *value)) >> 16));
+        }
+        if (*count < UINT16_MAX) {
+            *count += 1;
+        }
+    }
+    update_scale(learner, x); /* 4. */
+    return 0;
+}
