@@ -21,7 +21,7 @@ CFLAGS_AVR = -std=c99 -Wall -Wextra -Werror -Os -mmcu=$(MCU) -DF_CPU=$(F_CPU) \
 	-DSL_STATES=$(SL_STATES) -ffunction-sections -fdata-sections
 LDFLAGS_AVR = -mmcu=$(MCU) -Wl,--gc-sections
 CFLAGS_RUNNER = -std=gnu99 -Wall -Wextra -Werror -O2 -I/usr/include/simavr
-LIBS_RUNNER = -lsimavr -lelf
+LIBS_RUNNER = -lsimavr
 
 LEARNER = swarm_learner.c swarm_learner.h swarm_tables.h
 HOST_SRC = harness_host.c trace.c swarm_learner.c
