@@ -4,6 +4,7 @@
 #   make san      build/harness_host_san   (the same under UBSan + ASan)
 #   make avr      build/firmware.elf       (avr-gcc -mmcu=atmega328p -Os) + avr-size
 #   make runner   build/simavr_runner      (links libsimavr)
+#   make unit     build/test_helpers: the arithmetic helpers' host checks
 #   make check    all of them, then replays TRACE (if given) on host and AVR
 #   make clean
 BUILD ?= build
@@ -26,7 +27,7 @@ LIBS_RUNNER = -lsimavr
 LEARNER = swarm_learner.c swarm_learner.h swarm_tables.h
 HOST_SRC = harness_host.c trace.c swarm_learner.c
 
-.PHONY: all host san avr runner check clean
+.PHONY: all host san avr runner unit check clean
 all: host avr runner
 
 host: $(BUILD)/harness_host
@@ -43,6 +44,12 @@ $(BUILD)/harness_host: $(HOST_SRC) $(LEARNER) trace.h | $(BUILD)
 $(BUILD)/harness_host_san: $(HOST_SRC) $(LEARNER) trace.h | $(BUILD)
 	$(CC) $(CFLAGS_SAN) -o $@ $(HOST_SRC)
 
+unit: $(BUILD)/test_helpers
+	$(BUILD)/test_helpers
+
+$(BUILD)/test_helpers: test_helpers.c $(LEARNER) | $(BUILD)
+	$(CC) $(CFLAGS_HOST) -o $@ test_helpers.c swarm_learner.c
+
 $(BUILD)/firmware.elf: firmware_avr.c protocol.h $(LEARNER) | $(BUILD)
 	$(AVR_CC) $(CFLAGS_AVR) $(LDFLAGS_AVR) -o $@ firmware_avr.c swarm_learner.c
 	$(AVR_SIZE) -A $@ > $(BUILD)/firmware.size
@@ -51,7 +58,7 @@ $(BUILD)/firmware.elf: firmware_avr.c protocol.h $(LEARNER) | $(BUILD)
 $(BUILD)/simavr_runner: simavr_runner.c trace.c trace.h protocol.h swarm_learner.h | $(BUILD)
 	$(CC) $(CFLAGS_RUNNER) -o $@ simavr_runner.c trace.c $(LIBS_RUNNER)
 
-check: host san avr runner
+check: unit host san avr runner
 	@if [ -n "$(TRACE)" ]; then \
 	  $(BUILD)/harness_host < $(TRACE) > $(BUILD)/host.out && \
 	  $(BUILD)/simavr_runner $(BUILD)/firmware.elf < $(TRACE) > $(BUILD)/avr.out && \

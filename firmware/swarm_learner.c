@@ -25,25 +25,62 @@
 #include "swarm_tables.h"
 
 #define SL_ONE 65536L
-#define SL_KEY_MAX INT64_MAX /* an untried arm while learning */
-#define SL_KEY_MIN INT64_MIN /* an untried arm while greedy */
 
 /* ---- the generator: O'Neill's pcg32_random_r (XSH-RR 64/32) ---- */
+/* The same operations on 32-bit words (the AVR has no 64-bit multiply or
+ * shift; avr-gcc's library ones go bit by bit):
+ *   old * M mod 2^64 = lo Ml + ((hi Ml + lo Mh) mod 2^32) 2^32,
+ *   (uint32)(((old >> 18) ^ old) >> 27) = (hi >> 13) ^ ((hi << 5) | (lo >> 27)). */
 uint32_t sl_pcg32_next(sl_pcg32 *rng)
 {
+    const uint32_t m_lo = 0x4C957F2DUL; /* 6364136223846793005 */
+    const uint32_t m_hi = 0x5851F42DUL;
     uint64_t old = rng->state;
-    uint32_t xorshifted = (uint32_t)(((old >> 18) ^ old) >> 27);
-    uint8_t rot = (uint8_t)(old >> 59);
-    rng->state = old * 6364136223846793005ULL + rng->inc;
+    uint32_t lo = (uint32_t)old;
+    uint32_t hi = (uint32_t)(old >> 32);
+    uint32_t xorshifted = (hi >> 13) ^ ((hi << 5) | (lo >> 27));
+    uint8_t rot = (uint8_t)((uint8_t)(hi >> 24) >> 3);
+    uint64_t product = (uint64_t)lo * m_lo;
+    product += (uint64_t)(hi * m_lo + lo * m_hi) << 32;
+    rng->state = product + rng->inc;
     return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
 }
 
 /* ---- arithmetic helpers ---- */
+
+/* floor(sqrt(x)) for any uint64_t x (the bit-by-bit method). */
+static uint32_t isqrt_wide(uint64_t x)
+{
+    uint64_t res = 0;
+    uint64_t bit = 1ULL << 62;
+    while (bit > x) {
+        bit >>= 2;
+    }
+    while (bit != 0) {
+        if (x >= res + bit) {
+            x -= res + bit;
+            res = (res >> 1) + bit;
+        } else {
+            res >>= 1;
+        }
+        bit >>= 2;
+    }
+    return (uint32_t)res;
+}
+
+/* (b * inv) >> 16 for 0 <= b < 2^31, 0 <= inv <= 65536, in 32-bit products:
+ * b = bh 2^16 + bl gives bh inv + ((bl inv) >> 16) exactly (both < 2^32). */
+static uint32_t mul_shr16(uint32_t b, uint32_t inv)
+{
+    return (b >> 16) * inv + (((b & 0xFFFFu) * inv) >> 16);
+}
 int32_t sl_ln_q(uint32_t n)
 {
+    uint32_t m = n;
     uint8_t k = 0;
     uint32_t i;
-    while ((n >> k) > 1u) {
+    while (m > 1u) { /* k = floor(log2 n), one shift per step (AVR shifts bit by bit) */
+        m >>= 1;
         k++;
     }
     i = (k <= 8) ? ((n << (8 - k)) - 256u) : ((n >> (k - 8)) - 256u);
@@ -61,23 +98,41 @@ uint32_t sl_inv_sqrt_q(uint16_t n)
     return SL_READ_U32(&INV_SQRT[m]) >> j;
 }
 
+/* floor(sqrt(x)), digit by digit (two bits of x per step). For x < 2^40
+ * (every sqrt the bonus takes: 2 ln_q(n) < 2^22) the root is < 2^20 and the
+ * remainder < 2^21, so 32-bit words suffice: on the AVR this is several times
+ * faster than the same steps on uint64_t. The result is the same. */
 uint32_t sl_isqrt(uint64_t x)
 {
-    uint64_t res = 0;
-    uint64_t bit = 1ULL << 62;
-    while (bit > x) {
-        bit >>= 2;
+    uint8_t hi; /* x = hi 2^32 + lo, hi < 256 on the fast path */
+    uint32_t lo = (uint32_t)x;
+    uint32_t root = 0;
+    uint32_t rem = 0;
+    uint8_t pairs = 20;
+    if ((x >> 32) >= 256u) {
+        return isqrt_wide(x);
     }
-    while (bit != 0) {
-        if (x >= res + bit) {
-            x -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
+    hi = (uint8_t)(x >> 32);
+    /* shifts by bytes and by 2 (avr-gcc -Os shifts by long constants bit by bit) */
+    while (pairs > 0 && (hi & 0xC0u) == 0) { /* skip leading zero pairs */
+        hi = (uint8_t)((hi << 2) | ((uint8_t)(lo >> 24) >> 6));
+        lo <<= 2;
+        pairs--;
+    }
+    while (pairs > 0) {
+        uint32_t trial;
+        rem = (rem << 2) | (uint8_t)(hi >> 6);
+        hi = (uint8_t)((hi << 2) | ((uint8_t)(lo >> 24) >> 6));
+        lo <<= 2;
+        trial = (root << 2) | 1u;
+        root <<= 1;
+        if (rem >= trial) {
+            rem -= trial;
+            root |= 1u;
         }
-        bit >>= 2;
+        pairs--;
     }
-    return (uint32_t)res;
+    return root;
 }
 
 /* Q16.16 square root of a Q16.16 x >= 0. */
@@ -110,9 +165,10 @@ void sl_init(sl_learner *learner, const sl_config *config, uint64_t initstate, u
 
 /* ---- decision ---- */
 
-/* Decision 2: learner l's vote in state s, cyclic tie-break from offset. */
+/* Decision 2: learner l's vote in state s, cyclic tie-break from offset.
+ * *a_q is A = (scale_q exploration_q) >> 16, computed on first use. */
 static uint8_t choose_arm(const sl_learner *learner, uint8_t l, uint8_t s, uint8_t offset,
-                          uint8_t learning)
+                          uint8_t learning, int64_t *a_q, uint8_t *have_a)
 {
     const int32_t *value = learner->value[l][s];
     const uint16_t *count = learner->count[l][s];
@@ -130,19 +186,34 @@ static uint8_t choose_arm(const sl_learner *learner, uint8_t l, uint8_t s, uint8
             }
             n += count[a];
         }
-        {
-            int64_t A = ((int64_t)learner->scale_q * learner->cfg.exploration_q) >> 16;
-            int64_t L = (int64_t)sqrt_q((uint64_t)(2 * (int64_t)sl_ln_q(n)));
-            b = (A * L) >> 16;
+        if (!*have_a) {
+            *a_q = ((int64_t)learner->scale_q * learner->cfg.exploration_q) >> 16;
+            *have_a = 1;
         }
+        b = (*a_q * (int64_t)sqrt_q((uint64_t)(2 * (int64_t)sl_ln_q(n)))) >> 16;
+    }
+    if (!learning) {
+        /* greedy: key = value of a tried arm, minus infinity for an untried one;
+         * the first tried arm beats the untried ones, later arms must be larger */
+        uint8_t tried = 0;
+        int32_t best_value = 0;
+        for (k = 0; k < SL_ARMS; k++) {
+            uint8_t a = (uint8_t)((offset + k) & 7u);
+            if (count[a] > 0 && (!tried || value[a] > best_value)) {
+                best_value = value[a];
+                best = a;
+                tried = 1;
+            }
+        }
+        return best;
     }
     for (k = 0; k < SL_ARMS; k++) {
         uint8_t a = (uint8_t)((offset + k) & 7u);
         int64_t key;
-        if (learning) {
-            key = (int64_t)value[a] + ((b * (int64_t)sl_inv_sqrt_q(count[a])) >> 16);
+        if (b >= 0 && b <= INT32_MAX) {
+            key = (int64_t)value[a] + mul_shr16((uint32_t)b, sl_inv_sqrt_q(count[a]));
         } else {
-            key = count[a] > 0 ? (int64_t)value[a] : SL_KEY_MIN;
+            key = (int64_t)value[a] + ((b * (int64_t)sl_inv_sqrt_q(count[a])) >> 16);
         }
         if (k == 0 || key > best_key) {
             best_key = key;
@@ -152,24 +223,21 @@ static uint8_t choose_arm(const sl_learner *learner, uint8_t l, uint8_t s, uint8
     return best;
 }
 
-static uint8_t circular_distance(uint8_t a, uint8_t b)
-{
-    uint8_t d = (uint8_t)(a > b ? a - b : b - a);
-    return (uint8_t)(d < 8u - d ? d : 8u - d);
-}
-
 uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_t block_mask,
                   uint8_t learning, uint8_t votes_out[SL_LEARNERS])
 {
     uint32_t r1 = sl_pcg32_next(&learner->rng); /* 1. */
     uint32_t r2 = sl_pcg32_next(&learner->rng);
-    uint32_t f[SL_ARMS];
+    uint32_t f[SL_ARMS] = {0};
+    uint8_t histogram[SL_ARMS] = {0};
     uint32_t total = 0;
     uint32_t cumulative = 0;
     uint32_t u;
     uint8_t l;
     uint8_t i;
     uint8_t action = SL_ARMS - 1;
+    int64_t a_q = 0;
+    uint8_t have_a = 0;
 
     for (l = 0; l < SL_LEARNERS; l++) { /* 2. */
         uint8_t s = states[l] < SL_STATES ? states[l] : (uint8_t)(SL_STATES - 1);
@@ -178,21 +246,34 @@ uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_
         if (!(block_mask & (1u << l))) {
             vote = learner->cfg.clear_vote == SL_CLEAR_SECTOR ? l : 0;
         } else {
-            uint8_t offset = (uint8_t)((r1 >> (3 * l)) & 7u);
-            vote = choose_arm(learner, l, s, offset, learning);
+            uint8_t offset = (uint8_t)(r1 & 7u); /* o_l = (r1 >> 3l) & 7 */
+            vote = choose_arm(learner, l, s, offset, learning, &a_q, &have_a);
         }
+        r1 >>= 3;
         learner->votes[l] = vote;
+        histogram[vote]++;
         if (votes_out) {
             votes_out[l] = vote;
         }
     }
-    for (i = 0; i < SL_ARMS; i++) { /* 3. */
-        uint32_t fi = 0;
-        for (l = 0; l < SL_LEARNERS; l++) {
-            fi += learner->cfg.kernel[circular_distance(learner->votes[l], i)];
+    /* 3. F_i = sum over votes v of W[dist(v, i)], grouped by direction: the
+     * directions at distance d from v are v + d and v - d (mod 8), one for
+     * d = 0 and d = 4 (additions only: the AVR multiplies in a library call) */
+    for (l = 0; l < SL_ARMS; l++) {
+        uint8_t c;
+        for (c = histogram[l]; c > 0; c--) {
+            uint8_t d;
+            for (d = 0; d < SL_KERNEL; d++) {
+                uint32_t w = learner->cfg.kernel[d];
+                f[(l + d) & 7u] += w;
+                if (d != 0 && d != 4) {
+                    f[(l - d) & 7u] += w;
+                }
+            }
         }
-        f[i] = fi;
-        total += fi;
+    }
+    for (i = 0; i < SL_ARMS; i++) {
+        total += f[i];
     }
     u = (uint32_t)(((uint64_t)r2 * total) >> 32); /* 4. */
     for (i = 0; i < SL_ARMS; i++) {
