@@ -84,7 +84,7 @@ int32_t sl_ln_q(uint32_t n)
         k++;
     }
     i = (k <= 8) ? ((n << (8 - k)) - 256u) : ((n >> (k - 8)) - 256u);
-    return (int32_t)k * (int32_t)LN2_Q + (int32_t)SL_READ_U16(&LN[i]);
+    return (int32_t)k * (int32_t)SL_LN2_Q + (int32_t)SL_READ_U16(&SL_LN[i]);
 }
 
 uint32_t sl_inv_sqrt_q(uint16_t n)
@@ -95,7 +95,7 @@ uint32_t sl_inv_sqrt_q(uint16_t n)
         m >>= 2;
         j++;
     }
-    return SL_READ_U32(&INV_SQRT[m]) >> j;
+    return SL_READ_U32(&SL_INV_SQRT[m]) >> j;
 }
 
 /* floor(sqrt(x)), digit by digit (two bits of x per step). For x < 2^40
