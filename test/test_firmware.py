@@ -1,0 +1,83 @@
+"""The C learner of firmware/ decides as the Python fixed mode, bit for bit (issue 16).
+
+Traces come from `swarm_rl.fixedpoint.trace` (real runs of the batched fixed
+mode; their D records carry its action and votes). The host build, the same
+build under UBSan + ASan and the ATmega328P build under simavr replay them;
+every stage's action and votes must be identical. A missing toolchain
+(gcc-avr, avr-libc, simavr, libsimavr-dev: tools/setup.sh) fails these tests
+with the missing package named; it never skips them.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from swarm_rl.fixedpoint import firmware, trace
+
+
+@pytest.fixture(scope="module")
+def build_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("firmware-build")
+
+
+@pytest.fixture(scope="module")
+def small_trace(tmp_path_factory):
+    path = tmp_path_factory.mktemp("traces") / "small.txt"
+    records = trace.record(robots=6, seeds=(0, 1), ticks=400, learning_ticks=300)
+    return trace.write(path, records)
+
+
+def _first_difference(got, want) -> str:
+    for k, (g, w) in enumerate(zip(got, want, strict=False)):
+        if g != w:
+            return f"D record {k}: C {g}, Python {w}"
+    return f"{len(got)} decisions from C, {len(want)} in the trace"
+
+
+def test_the_host_build_decides_as_the_trace(build_dir, small_trace):
+    want = firmware.expected(small_trace)
+    assert len(want) > 100
+    got = firmware.run_host(small_trace, build_dir)
+    assert got == want, _first_difference(got, want)
+
+
+def test_the_host_build_is_clean_under_ubsan_and_asan(build_dir, small_trace):
+    # run_host raises on a non-zero exit or any sanitizer report on stderr
+    got = firmware.run_host(small_trace, build_dir, sanitized=True)
+    assert got == firmware.expected(small_trace)
+
+
+def test_the_arithmetic_helpers_meet_their_definitions(build_dir):
+    firmware.build(("unit",), build_dir)  # make unit runs build/test_helpers; fails on a miss
+
+
+def test_a_missing_toolchain_is_an_error_naming_the_packages(monkeypatch):
+    monkeypatch.setenv("PATH", "/nonexistent")
+    with pytest.raises(firmware.FirmwareError, match="gcc-avr avr-libc"):
+        firmware.require_toolchain(avr=True)
+
+
+def test_the_avr_build_decides_as_the_host_on_a_short_trace(build_dir, small_trace):
+    run = firmware.run_avr(small_trace, build_dir)
+    want = firmware.expected(small_trace)
+    assert run.decisions == want, _first_difference(run.decisions, want)
+    assert run.marker_mismatch == 0  # Timer1 agrees with the simulator's cycle counter
+    assert 0 < run.stack_peak < run.ram_free
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("clear_vote", ["sector", "heading"])
+def test_ten_thousand_stages_of_36_robots_are_identical_on_python_host_and_avr(
+    build_dir, tmp_path, clear_vote
+):
+    records = trace.record(
+        robots=36, seeds=(0, 1), ticks=3000, overrides={"council.clear_vote": clear_vote}
+    )
+    path = trace.write(tmp_path / f"{clear_vote}.txt", records)
+    want = firmware.expected(path)
+    assert len(want) >= 10_000
+    host = firmware.run_host(path, build_dir)
+    assert host == want, _first_difference(host, want)
+    avr = firmware.run_avr(path, build_dir)
+    assert avr.decisions == want, _first_difference(avr.decisions, want)
+    assert len(avr.learn_cycles) == sum(r.startswith("L ") for r in records)
