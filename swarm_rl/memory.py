@@ -9,26 +9,48 @@ needs. Every registered method's `layouts()` gives the shapes, from its
 learners' own `table_shapes`, so the figures follow the code; the 9^8-state
 full extended learners are computed from the same shapes without being
 allocated.
+
+Table 1 lists RAM only; `TABLE_1_FLASH` adds each controller's program
+flash from its datasheet, stated separately (the Kilobot's "32 KB" in Table
+1 is its ATmega328's flash; its SRAM is 2 KB). Beside the estimates, the
+figures measured on the C learner (``firmware/``) built for an ATmega328P
+and run under simavr, from ``firmware/measured.json`` (written by
+``python bench/bench_firmware.py --write``).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from . import registry
 
-# The paper's Table 1: robot -> RAM, bytes (Arduino Robot: 2.5 KB per board).
+# The paper's Table 1: robot -> RAM, bytes (Arduino Robot: 2.5 KB per board). The Kilobot's
+# ATmega328 has 2 KB of SRAM; Table 1's "32 KB" is that part's flash (issue 16).
 TABLE_1_RAM = {
     "e-puck2": 192 * 1024,
     "Elisa-3": 8 * 1024,
     "Pololu 3pi": 2 * 1024,
     "Krembot": 128 * 1024,
     "Arduino Robot": int(2.5 * 1024),
+    "Kilobot": 2 * 1024,
+}
+# Program flash of the same controllers (datasheets): STM32F407 1 MB, ATmega2560 256 KB,
+# ATmega328(P) 32 KB, the Photon's STM32F205 1 MB, ATmega32u4 32 KB per board.
+TABLE_1_FLASH = {
+    "e-puck2": 1024 * 1024,
+    "Elisa-3": 256 * 1024,
+    "Pololu 3pi": 32 * 1024,
+    "Krembot": 1024 * 1024,
+    "Arduino Robot": 32 * 1024,
     "Kilobot": 32 * 1024,
 }
+MEASURED_AVR = Path(__file__).resolve().parent.parent / "firmware" / "measured.json"
+"""The C learner's figures on an ATmega328P under simavr (bench/bench_firmware.py --write)."""
 _COMPACT = {"f": 4, "i": 2}  # bytes per value (float) and per count (int) embedded
 
 
@@ -110,11 +132,52 @@ def report() -> str:
     return "\n".join(lines)
 
 
+def measured_avr(path: Path = MEASURED_AVR) -> dict | None:
+    """The measured ATmega328P figures (firmware/measured.json), None if not recorded."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def measured_report(measured: dict | None) -> list[str]:
+    """Lines comparing the measured AVR build with the estimate and the robots' RAM and flash."""
+    if measured is None:
+        return ["", "No measured AVR figures (python bench/bench_firmware.py --write)."]
+    fixed = [r for r in rows() if (r.method, r.state) == ("modular", "binary/fixed")]
+    estimate = fixed[0] if fixed else None
+    ram = measured["sram_plus_stack_bytes"]
+    flash = measured["flash_bytes"]
+    tools = measured["toolchain"]
+    lines = [
+        "",
+        f"Measured: modular binary/fixed in C (firmware/), {measured['part']}",
+        f"  ({measured['date']}; avr-gcc {tools['avr-gcc']}; simavr {tools['simavr']}):",
+        f"  learner state (sizeof sl_learner)  {measured['learner_bytes']:>6,d} B"
+        + (f"   (estimate above: {estimate.bytes_compact:,d} B)" if estimate else ""),
+        f"  RAM:   static SRAM {measured['static_sram_bytes']:,d} B + stack peak "
+        f"{measured['stack_peak_bytes']:,d} B = {ram:,d} B",
+        f"  flash: {flash:,d} B (code and the ln and 1/sqrt tables)",
+        f"  decision {measured['decision']['median_ms']:.2f} ms typical, "
+        f"{measured['decision_all_blocked']['worst_ms']:.2f} ms worst (all sensors blocked); "
+        f"update {measured['update']['worst_ms']:.2f} ms worst (16 MHz)",
+        "",
+        f"{'':13s}" + " ".join(f"{n:>13s}" for n in TABLE_1_RAM),
+        f"{'RAM':13s}" + " ".join(f"{_size(v):>13s}" for v in TABLE_1_RAM.values()),
+        f"{'  measured':13s}" + " ".join(f"{100 * ram / v:>12.1f}%" for v in TABLE_1_RAM.values()),
+        f"{'flash':13s}" + " ".join(f"{_size(v):>13s}" for v in TABLE_1_FLASH.values()),
+        f"{'  measured':13s}"
+        + " ".join(f"{100 * flash / v:>12.1f}%" for v in TABLE_1_FLASH.values()),
+    ]
+    return lines
+
+
 def main(args: list[str] | None = None) -> int:
     """Print the memory accounting."""
     parser = argparse.ArgumentParser(prog="python -m swarm_rl.memory", description=__doc__)
     parser.parse_args(args)
     print(report())
+    print("\n".join(measured_report(measured_avr())))
     return 0
 
 
