@@ -15,14 +15,17 @@
  *   votes    directions 0..7 (45-degree sectors; 0 = the robot's heading).
  *   block    bit l of block_mask set = sensor l is blocked (learner l asked).
  *
- * Memory (SL_STATES = 2): sizeof(sl_learner) = 852 bytes on the ATmega328P
- * (values 512 B, counts 256 B, config 40 B, statistics, stage, PCG32 state);
- * the tables (LN 512 B, INV_SQRT 1 KB) are in flash (PROGMEM) on the AVR.
- * Stack: see firmware/README.md (measured peak under simavr).
+ * Memory (SL_STATES = 2): sizeof(sl_learner) = 870 bytes on the ATmega328P
+ * (values 512 B, counts 256 B, config 40 B, bonus statistics 28 B, PCG32
+ * 16 B, the remembered stage 18 B); 512 + 256 scale with SL_STATES. The
+ * tables (SL_LN 512 B, SL_INV_SQRT 1 KB) are in flash (PROGMEM) on the AVR.
+ * Stack: under 200 B for a call (firmware/README.md: measured under simavr).
+ * Time at 16 MHz: a decision 1 ms typical, 3.9 ms worst (every sensor
+ * blocked, bonus for 8 learners); an update 0.8 ms worst.
  *
  * Use
  *   sl_config cfg = {...};                 quantised once, on a host
- *   sl_learner L;                          static or global, 852 B
+ *   sl_learner L;                          static or global, 870 B
  *   sl_init(&L, &cfg, initstate, initseq);
  *   at each stage start:
  *     if (learning && stage_remembered) sl_learn(&L, c_ms, p_ms, n);
