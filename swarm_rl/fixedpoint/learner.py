@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import pcg32
-from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_q, tdiv
+from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_q
+from .arith import tdiv_positive as tdiv  # every divisor here is > 0
 
 BONUS_SCALES = ("range", "std")
 REWARDS = ("delta", "omega", "ei")
@@ -23,6 +24,20 @@ _DIRECTIONS = 8
 _STEPS = np.abs(np.arange(_DIRECTIONS)[:, None] - np.arange(_DIRECTIONS)[None, :])
 DISTANCE = np.minimum(_STEPS, _DIRECTIONS - _STEPS)
 """(8, 8) circular distance in 45-degree steps between a vote and a direction."""
+
+
+_INV_SQRT_COUNTS = inv_sqrt_q(np.arange(COUNT_MAX + 1))
+"""inv_sqrt_q(count) for every count (0 -> 0): the function's own values, looked up."""
+_ROOTS = [np.zeros(0, dtype=np.int64)]  # sqrt_q(2 ln_q(n)) for n < len, grown by doubling
+
+
+def bonus_root(n: np.ndarray) -> np.ndarray:
+    """L = sqrt_q(2 ln_q(n)) for sums of counts n >= 1: the exact functions' values, cached."""
+    top = int(n.max(initial=1))
+    if top >= len(_ROOTS[0]):
+        size = 1 << top.bit_length()
+        _ROOTS[0] = sqrt_q(2 * ln_q(np.arange(1, size + 1)))  # index n - 1
+    return _ROOTS[0][n - 1]
 
 
 def reward_rate(
@@ -142,17 +157,18 @@ class FixedCTUCB1:
         in the cyclic order offset, offset + 1, ... (Decision step 2).
         """
         cells = rows * self._robot_stride + self._learner_offset[learners] + states
-        value = self.values.reshape(-1, self._arms)[cells].astype(np.int64)  # (K, A)
-        count = self.counts.reshape(-1, self._arms)[cells].astype(np.int64)
+        value = self.values.reshape(-1, self._arms)[cells]  # (K, A) int32
+        count = self.counts.reshape(-1, self._arms)[cells]  # uint16
         tried = count > 0
         if greedy:
             key = np.where(tried, value, -_BIG)
         else:
-            n = np.maximum(np.add.reduce(count, axis=1), 1)
+            n = np.maximum(np.add.reduce(count, axis=1, dtype=np.int64), 1)
             a = (self.scale[rows].astype(np.int64) * self.exploration_q) >> 16
-            b = (a * sqrt_q(2 * ln_q(n))) >> 16
-            bonus = (b[:, None] * inv_sqrt_q(count)) >> 16
-            key = np.where(tried, value + bonus, _BIG)
+            b = (a * bonus_root(n)) >> 16
+            bonus = (b[:, None] * _INV_SQRT_COUNTS[count]) >> 16  # 64-bit products
+            bonus += value
+            key = np.where(tried, bonus, _BIG)
         return _first_largest(key, offsets)
 
     def update(
@@ -166,11 +182,11 @@ class FixedCTUCB1:
         flat = (rows[:, None] * self._robot_stride + self._learner_offset + states) * self._arms
         flat = flat + arms
         values, counts = self.values.reshape(-1), self.counts.reshape(-1)
-        old = values[flat].astype(np.int64)
-        pulls = counts[flat].astype(np.int64)
+        old = values[flat]  # int32: x - old and the product below are int64
+        pulls = counts[flat]  # uint16
         x = rate[:, None]
         values[flat] = np.where(pulls == 0, x, old + ((self.rate_q * (x - old)) >> 16))
-        counts[flat] = np.minimum(pulls + 1, COUNT_MAX)
+        counts[flat] = np.minimum(pulls, COUNT_MAX - 1) + 1  # saturates at 65535, in uint16
         self._update_scale(rows, rate)
 
     def _update_scale(self, rows: np.ndarray, x: np.ndarray) -> None:
@@ -183,8 +199,8 @@ class FixedCTUCB1:
             spread = high.astype(np.int64) - low
             self.scale[rows] = np.where(spread > 0, spread, ONE)
             return
-        n = a["stat_n"][rows].astype(np.int64) + 1
-        mean = a["stat_mean"][rows].astype(np.int64)
+        n = a["stat_n"][rows] + 1  # uint32, int64 below (x is int64)
+        mean = a["stat_mean"][rows]
         d = x - mean
         mean = mean + tdiv(d, n)
         m2 = a["stat_m2"][rows] + ((d * (x - mean)) >> 16)
