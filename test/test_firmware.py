@@ -41,6 +41,28 @@ def test_the_host_build_decides_as_the_trace(build_dir, small_trace):
     assert got == want, _first_difference(got, want)
 
 
+@pytest.mark.parametrize(
+    "readings",
+    [
+        {
+            "council.clear_vote": "heading",
+            "council.sigma_unit": "step",
+            "ucb.bonus_scale": "range",
+            "reward.kind": "omega",
+            "council.credit": "executed",
+        },
+        {"council.sigma_unit": "step", "reward.kind": "ei"},
+    ],
+    ids=["heading-step-range-omega-executed", "sector-step-std-ei-vote"],
+)
+def test_the_host_build_decides_as_the_trace_in_other_readings(build_dir, tmp_path, readings):
+    records = trace.record(robots=6, seeds=(2,), ticks=400, learning_ticks=300, overrides=readings)
+    path = trace.write(tmp_path / "t.txt", records)
+    want = firmware.expected(path)
+    got = firmware.run_host(path, build_dir)
+    assert got == want, _first_difference(got, want)
+
+
 def test_the_host_build_is_clean_under_ubsan_and_asan(build_dir, small_trace):
     # run_host raises on a non-zero exit or any sanitizer report on stderr
     got = firmware.run_host(small_trace, build_dir, sanitized=True)
@@ -66,14 +88,23 @@ def test_the_avr_build_decides_as_the_host_on_a_short_trace(build_dir, small_tra
     assert 0 < run.stack_peak < run.ram_free
 
 
+SLOW_READINGS = {
+    "sector": {"council.clear_vote": "sector"},  # the defaults
+    "heading": {
+        "council.clear_vote": "heading",
+        "council.sigma_unit": "step",
+        "ucb.bonus_scale": "range",
+    },
+}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("clear_vote", ["sector", "heading"])
+@pytest.mark.parametrize("clear_vote", sorted(SLOW_READINGS))
 def test_ten_thousand_stages_of_36_robots_are_identical_on_python_host_and_avr(
     build_dir, tmp_path, clear_vote
 ):
-    records = trace.record(
-        robots=36, seeds=(0, 1), ticks=3000, overrides={"council.clear_vote": clear_vote}
-    )
+    readings = SLOW_READINGS[clear_vote]
+    records = trace.record(robots=36, seeds=(0, 1), ticks=3000, overrides=readings)
     path = trace.write(tmp_path / f"{clear_vote}.txt", records)
     want = firmware.expected(path)
     assert len(want) >= 10_000
