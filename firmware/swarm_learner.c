@@ -27,23 +27,60 @@
 #define SL_ONE 65536L
 
 /* ---- the generator: O'Neill's pcg32_random_r (XSH-RR 64/32) ---- */
-/* The same operations on 32-bit words (the AVR has no 64-bit multiply or
- * shift; avr-gcc's library ones go bit by bit):
- *   old * M mod 2^64 = lo Ml + ((hi Ml + lo Mh) mod 2^32) 2^32,
- *   (uint32)(((old >> 18) ^ old) >> 27) = (hi >> 13) ^ ((hi << 5) | (lo >> 27)). */
+/* The full 64-bit product a b as 32-bit words, from four 16 x 16-bit
+ * products (the AVR's MUL is 8 x 8; avr-gcc's 64-bit multiply and shifts go
+ * through slow library calls). */
+static void mul_32x32(uint32_t a, uint32_t b, uint32_t *lo, uint32_t *hi)
+{
+    uint16_t a0 = (uint16_t)a;
+    uint16_t a1 = (uint16_t)(a >> 16);
+    uint16_t b0 = (uint16_t)b;
+    uint16_t b1 = (uint16_t)(b >> 16);
+    uint32_t p00 = (uint32_t)a0 * b0;
+    uint32_t p01 = (uint32_t)a0 * b1;
+    uint32_t p10 = (uint32_t)a1 * b0;
+    uint32_t p11 = (uint32_t)a1 * b1;
+    uint32_t mid = (p00 >> 16) + (uint16_t)p01 + (uint16_t)p10; /* < 3 2^16 */
+    *lo = (uint16_t)p00 | (mid << 16);
+    *hi = p11 + (p01 >> 16) + (p10 >> 16) + (mid >> 16);
+}
+
+/* rotr32 by bytes and bits (variable shifts are loops on the AVR). */
+static uint32_t rotr32(uint32_t x, uint8_t rot)
+{
+    uint8_t i;
+    if (rot & 16u) {
+        x = (x >> 16) | (x << 16);
+    }
+    if (rot & 8u) {
+        x = (x >> 8) | (x << 24);
+    }
+    for (i = rot & 7u; i > 0; i--) {
+        x = (x >> 1) | ((x & 1u) ? 0x80000000UL : 0u);
+    }
+    return x;
+}
+
+/* The generator: O'Neill's pcg32_random_r (XSH-RR 64/32) on 32-bit words:
+ *   old M mod 2^64 = lo Ml + ((hi Ml + lo Mh) mod 2^32) 2^32 (M = Mh 2^32 + Ml),
+ *   (uint32)(((old >> 18) ^ old) >> 27) = (hi >> 13) ^ ((hi << 5) | (lo >> 27)),
+ *   rot = old >> 59 = hi >> 27. */
 uint32_t sl_pcg32_next(sl_pcg32 *rng)
 {
     const uint32_t m_lo = 0x4C957F2DUL; /* 6364136223846793005 */
     const uint32_t m_hi = 0x5851F42DUL;
-    uint64_t old = rng->state;
-    uint32_t lo = (uint32_t)old;
-    uint32_t hi = (uint32_t)(old >> 32);
-    uint32_t xorshifted = (hi >> 13) ^ ((hi << 5) | (lo >> 27));
+    uint32_t lo = rng->state_lo;
+    uint32_t hi = rng->state_hi;
+    uint32_t xorshifted = (((hi >> 16) << 3) | ((uint8_t)(hi >> 8) >> 5)) ^
+                          ((hi << 5) | ((uint8_t)(lo >> 24) >> 3));
     uint8_t rot = (uint8_t)((uint8_t)(hi >> 24) >> 3);
-    uint64_t product = (uint64_t)lo * m_lo;
-    product += (uint64_t)(hi * m_lo + lo * m_hi) << 32;
-    rng->state = product + rng->inc;
-    return (xorshifted >> rot) | (xorshifted << ((32u - rot) & 31u));
+    uint32_t p_lo;
+    uint32_t p_hi;
+    mul_32x32(lo, m_lo, &p_lo, &p_hi);
+    p_hi += hi * m_lo + lo * m_hi;
+    rng->state_lo = p_lo + rng->inc_lo;
+    rng->state_hi = p_hi + rng->inc_hi + (rng->state_lo < p_lo); /* the carry */
+    return rotr32(xorshifted, rot);
 }
 
 /* ---- arithmetic helpers ---- */
@@ -68,11 +105,19 @@ static uint32_t isqrt_wide(uint64_t x)
     return (uint32_t)res;
 }
 
-/* (b * inv) >> 16 for 0 <= b < 2^31, 0 <= inv <= 65536, in 32-bit products:
- * b = bh 2^16 + bl gives bh inv + ((bl inv) >> 16) exactly (both < 2^32). */
+/* (b * inv) >> 16 for 0 <= b < 2^31, 0 <= inv <= 65536, in 16 x 16-bit
+ * products: b = bh 2^16 + bl gives bh inv + ((bl inv) >> 16) exactly; inv =
+ * 65536 (a count of 1) is b itself. */
 static uint32_t mul_shr16(uint32_t b, uint32_t inv)
 {
-    return (b >> 16) * inv + (((b & 0xFFFFu) * inv) >> 16);
+    uint16_t bh = (uint16_t)(b >> 16);
+    uint16_t bl = (uint16_t)b;
+    uint16_t w;
+    if (inv >= 65536u) {
+        return b;
+    }
+    w = (uint16_t)inv;
+    return (uint32_t)bh * w + (((uint32_t)bl * w) >> 16);
 }
 int32_t sl_ln_q(uint32_t n)
 {
@@ -98,47 +143,56 @@ uint32_t sl_inv_sqrt_q(uint16_t n)
     return SL_READ_U32(&SL_INV_SQRT[m]) >> j;
 }
 
-/* floor(sqrt(x)), digit by digit (two bits of x per step). For x < 2^40
- * (every sqrt the bonus takes: 2 ln_q(n) < 2^22) the root is < 2^20 and the
- * remainder < 2^21, so 32-bit words suffice: on the AVR this is several times
- * faster than the same steps on uint64_t. The result is the same. */
 uint32_t sl_isqrt(uint64_t x)
 {
-    uint8_t hi; /* x = hi 2^32 + lo, hi < 256 on the fast path */
-    uint32_t lo = (uint32_t)x;
+    return isqrt_wide(x);
+}
+
+/* floor(sqrt(y 2^16)) for y < 2^24 (every sqrt the bonus takes: 2 ln_q(n) <
+ * 2^22, and the std bonus's variances), digit by digit, two bits of y 2^16
+ * per step. The root is < 2^20 and the remainder < 2^21, so 32-bit words
+ * suffice, and y 2^16 is taken a byte at a time: on the AVR, where avr-gcc
+ * shifts multi-byte words bit by bit, several times faster than the
+ * uint64_t steps of isqrt_wide. The result is the same. */
+static uint32_t sqrt_q_small(uint32_t y)
+{
+    uint8_t bytes[5];
     uint32_t root = 0;
     uint32_t rem = 0;
-    uint8_t pairs = 20;
-    if ((x >> 32) >= 256u) {
-        return isqrt_wide(x);
-    }
-    hi = (uint8_t)(x >> 32);
-    /* shifts by bytes and by 2 (avr-gcc -Os shifts by long constants bit by bit) */
-    while (pairs > 0 && (hi & 0xC0u) == 0) { /* skip leading zero pairs */
-        hi = (uint8_t)((hi << 2) | ((uint8_t)(lo >> 24) >> 6));
-        lo <<= 2;
-        pairs--;
-    }
-    while (pairs > 0) {
-        uint32_t trial;
-        rem = (rem << 2) | (uint8_t)(hi >> 6);
-        hi = (uint8_t)((hi << 2) | ((uint8_t)(lo >> 24) >> 6));
-        lo <<= 2;
-        trial = (root << 2) | 1u;
-        root <<= 1;
-        if (rem >= trial) {
-            rem -= trial;
-            root |= 1u;
+    uint8_t b;
+    bytes[0] = (uint8_t)(y >> 16); /* the 40-bit y 2^16, most significant byte first */
+    bytes[1] = (uint8_t)(y >> 8);
+    bytes[2] = (uint8_t)y;
+    bytes[3] = 0;
+    bytes[4] = 0;
+    for (b = 0; b < 5; b++) {
+        uint8_t byte = bytes[b];
+        uint8_t step;
+        if (root == 0 && byte == 0) {
+            continue; /* leading zeros (rem is 0 while root is) */
         }
-        pairs--;
+        for (step = 0; step < 4; step++) {
+            uint32_t trial;
+            rem = (rem << 2) | (uint8_t)(byte >> 6);
+            byte = (uint8_t)(byte << 2);
+            trial = (root << 2) | 1u;
+            root <<= 1;
+            if (rem >= trial) {
+                rem -= trial;
+                root |= 1u;
+            }
+        }
     }
     return root;
 }
 
-/* Q16.16 square root of a Q16.16 x >= 0. */
-static uint32_t sqrt_q(uint64_t x)
+/* Q16.16 square root of a Q16.16 x >= 0: isqrt(x << 16). */
+uint32_t sl_sqrt_q(uint64_t x)
 {
-    return sl_isqrt(x << 16);
+    if (x < (1UL << 24)) {
+        return sqrt_q_small((uint32_t)x);
+    }
+    return isqrt_wide(x << 16);
 }
 
 /* C99 '/' truncates toward zero, as tdiv requires. */
@@ -156,71 +210,144 @@ void sl_init(sl_learner *learner, const sl_config *config, uint64_t initstate, u
     learner->x_max = INT32_MIN;
     learner->scale_q = (int32_t)SL_ONE;
     /* pcg32_srandom_r */
-    learner->rng.state = 0;
-    learner->rng.inc = (initseq << 1) | 1u;
-    (void)sl_pcg32_next(&learner->rng);
-    learner->rng.state += initstate;
-    (void)sl_pcg32_next(&learner->rng);
+    {
+        uint64_t inc = (initseq << 1) | 1u;
+        uint64_t state;
+        learner->rng.inc_lo = (uint32_t)inc;
+        learner->rng.inc_hi = (uint32_t)(inc >> 32);
+        learner->rng.state_lo = 0;
+        learner->rng.state_hi = 0;
+        (void)sl_pcg32_next(&learner->rng);
+        state = ((uint64_t)learner->rng.state_hi << 32 | learner->rng.state_lo) + initstate;
+        learner->rng.state_lo = (uint32_t)state;
+        learner->rng.state_hi = (uint32_t)(state >> 32);
+        (void)sl_pcg32_next(&learner->rng);
+    }
 }
 
 /* ---- decision ---- */
 
+/* (a l) >> 16 for uint32 a and l when it is < 2^31, else -1 (then the caller
+ * takes the 64-bit path). */
+static int32_t mul_shr16_u32(uint32_t a, uint32_t l)
+{
+    uint32_t lo;
+    uint32_t hi;
+    mul_32x32(a, l, &lo, &hi);
+    if (hi >= 0x8000u) {
+        return -1;
+    }
+    return (int32_t)((hi << 16) | (lo >> 16));
+}
+
+/* Decision 2, learning off: key = the value of a tried arm, minus infinity
+ * for an untried one; the first largest in the cyclic order from offset (the
+ * first tried arm beats the untried ones, later arms must be larger). */
+static uint8_t greedy_arm(const int32_t *value, const uint16_t *count, uint8_t offset)
+{
+    uint8_t best = offset;
+    uint8_t tried = 0;
+    int32_t best_value = 0;
+    uint8_t k;
+    for (k = 0; k < SL_ARMS; k++) {
+        uint8_t a = (uint8_t)((offset + k) & 7u);
+        if (count[a] > 0 && (!tried || value[a] > best_value)) {
+            best_value = value[a];
+            best = a;
+            tried = 1;
+        }
+    }
+    return best;
+}
+
+/* Decision 2, learning on, every arm tried: key_a = value_a + bonus_a with
+ * bonus_a = (b inv_sqrt_q(count_a)) >> 16 and b = (A L) >> 16, L =
+ * sqrt_q(2 ln_q(n)). When b < 2^30 and every value is within +-2^30, each
+ * bonus is <= b and every key fits in int32 (the AVR compares 64-bit
+ * numbers in library calls); otherwise the keys are int64. Same result. */
+static uint8_t ucb_arm(const int32_t *value, const uint16_t *count, uint8_t offset, int64_t a_q,
+                       uint32_t n)
+{
+    const int32_t small = 1L << 30;
+    uint32_t l_q = sl_sqrt_q((uint64_t)(2 * (int64_t)sl_ln_q(n)));
+    int64_t b = -1;
+    uint8_t fits;
+    uint8_t best = offset;
+    uint8_t k;
+    if (a_q >= 0 && a_q <= (int64_t)UINT32_MAX) {
+        b = mul_shr16_u32((uint32_t)a_q, l_q);
+    }
+    if (b < 0) {
+        b = (a_q * (int64_t)l_q) >> 16;
+    }
+    fits = b >= 0 && b < small;
+    for (k = 0; k < SL_ARMS && fits; k++) {
+        fits = value[k] >= -small && value[k] < small;
+    }
+    if (fits) {
+        int32_t best_key = 0;
+        for (k = 0; k < SL_ARMS; k++) {
+            uint8_t a = (uint8_t)((offset + k) & 7u);
+            int32_t key = value[a] + (int32_t)mul_shr16((uint32_t)b, sl_inv_sqrt_q(count[a]));
+            if (k == 0 || key > best_key) {
+                best_key = key;
+                best = a;
+            }
+        }
+    } else {
+        int64_t best_key = 0;
+        for (k = 0; k < SL_ARMS; k++) {
+            uint8_t a = (uint8_t)((offset + k) & 7u);
+            int64_t key = (int64_t)value[a] + ((b * (int64_t)sl_inv_sqrt_q(count[a])) >> 16);
+            if (k == 0 || key > best_key) {
+                best_key = key;
+                best = a;
+            }
+        }
+    }
+    return best;
+}
+
+/* A = (scale_q exploration_q) >> 16, in 32-bit products when both are >= 0. */
+static int64_t bonus_a(const sl_learner *learner)
+{
+    int32_t scale = learner->scale_q;
+    int32_t exploration = learner->cfg.exploration_q;
+    if (scale >= 0 && exploration >= 0) {
+        uint32_t lo;
+        uint32_t hi;
+        mul_32x32((uint32_t)scale, (uint32_t)exploration, &lo, &hi);
+        if (hi < 0x10000UL) {
+            return (int64_t)((hi << 16) | (lo >> 16));
+        }
+    }
+    return ((int64_t)scale * exploration) >> 16;
+}
+
 /* Decision 2: learner l's vote in state s, cyclic tie-break from offset.
- * *a_q is A = (scale_q exploration_q) >> 16, computed on first use. */
+ * *a_q is A, computed on first use. */
 static uint8_t choose_arm(const sl_learner *learner, uint8_t l, uint8_t s, uint8_t offset,
                           uint8_t learning, int64_t *a_q, uint8_t *have_a)
 {
     const int32_t *value = learner->value[l][s];
     const uint16_t *count = learner->count[l][s];
-    int64_t best_key = 0;
-    int64_t b = 0;
-    uint8_t best = offset;
+    uint32_t n = 0;
     uint8_t k;
-
-    if (learning) {
-        uint32_t n = 0;
-        for (k = 0; k < SL_ARMS; k++) {
-            uint8_t a = (uint8_t)((offset + k) & 7u);
-            if (count[a] == 0) {
-                return a; /* the first untried arm: key +infinity */
-            }
-            n += count[a];
-        }
-        if (!*have_a) {
-            *a_q = ((int64_t)learner->scale_q * learner->cfg.exploration_q) >> 16;
-            *have_a = 1;
-        }
-        b = (*a_q * (int64_t)sqrt_q((uint64_t)(2 * (int64_t)sl_ln_q(n)))) >> 16;
-    }
     if (!learning) {
-        /* greedy: key = value of a tried arm, minus infinity for an untried one;
-         * the first tried arm beats the untried ones, later arms must be larger */
-        uint8_t tried = 0;
-        int32_t best_value = 0;
-        for (k = 0; k < SL_ARMS; k++) {
-            uint8_t a = (uint8_t)((offset + k) & 7u);
-            if (count[a] > 0 && (!tried || value[a] > best_value)) {
-                best_value = value[a];
-                best = a;
-                tried = 1;
-            }
-        }
-        return best;
+        return greedy_arm(value, count, offset);
     }
     for (k = 0; k < SL_ARMS; k++) {
         uint8_t a = (uint8_t)((offset + k) & 7u);
-        int64_t key;
-        if (b >= 0 && b <= INT32_MAX) {
-            key = (int64_t)value[a] + mul_shr16((uint32_t)b, sl_inv_sqrt_q(count[a]));
-        } else {
-            key = (int64_t)value[a] + ((b * (int64_t)sl_inv_sqrt_q(count[a])) >> 16);
+        if (count[a] == 0) {
+            return a; /* the first untried arm: key +infinity */
         }
-        if (k == 0 || key > best_key) {
-            best_key = key;
-            best = a;
-        }
+        n += count[a];
     }
-    return best;
+    if (!*have_a) {
+        *a_q = bonus_a(learner);
+        *have_a = 1;
+    }
+    return ucb_arm(value, count, offset, *a_q, n);
 }
 
 uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_t block_mask,
@@ -233,6 +360,7 @@ uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_
     uint32_t total = 0;
     uint32_t cumulative = 0;
     uint32_t u;
+    uint32_t u_hi;
     uint8_t l;
     uint8_t i;
     uint8_t action = SL_ARMS - 1;
@@ -265,6 +393,9 @@ uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_
             uint8_t d;
             for (d = 0; d < SL_KERNEL; d++) {
                 uint32_t w = learner->cfg.kernel[d];
+                if (w == 0) {
+                    continue; /* adds nothing (the deg kernel is 0 beyond d = 0) */
+                }
                 f[(l + d) & 7u] += w;
                 if (d != 0 && d != 4) {
                     f[(l - d) & 7u] += w;
@@ -275,7 +406,8 @@ uint8_t sl_decide(sl_learner *learner, const uint8_t states[SL_LEARNERS], uint8_
     for (i = 0; i < SL_ARMS; i++) {
         total += f[i];
     }
-    u = (uint32_t)(((uint64_t)r2 * total) >> 32); /* 4. */
+    mul_32x32(r2, total, &u, &u_hi); /* 4. u = (r2 T) >> 32 */
+    u = u_hi;
     for (i = 0; i < SL_ARMS; i++) {
         cumulative += f[i];
         if (cumulative > u) {
@@ -327,7 +459,7 @@ static void update_scale(sl_learner *learner, int32_t x)
         d = (int64_t)x - learner->mean;
         learner->mean = (int32_t)(learner->mean + tdiv(d, learner->n_s));
         learner->m2 += (d * ((int64_t)x - learner->mean)) >> 16;
-        sd = sqrt_q((uint64_t)(learner->m2 / (int64_t)learner->n_s));
+        sd = sl_sqrt_q((uint64_t)(learner->m2 / (int64_t)learner->n_s));
         learner->scale_q = sd > 0 ? (int32_t)(2 * (int64_t)sd) : (int32_t)SL_ONE;
     }
 }

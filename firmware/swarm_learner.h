@@ -66,10 +66,13 @@ typedef struct {
     uint32_t kernel[SL_KERNEL]; /* W[d], Q16.16 (swarm_tables.h has sigma = 2's) */
 } sl_config;
 
-/* PCG32 (XSH-RR 64/32) state. */
+/* PCG32 (XSH-RR 64/32) state: the 64-bit state and increment as 32-bit
+ * words, state = state_hi 2^32 + state_lo (the AVR has no 64-bit shifts). */
 typedef struct {
-    uint64_t state;
-    uint64_t inc;
+    uint32_t state_lo;
+    uint32_t state_hi;
+    uint32_t inc_lo;
+    uint32_t inc_hi;
 } sl_pcg32;
 
 /* One robot's learner: everything a saved robot needs (plain data; copy it
@@ -118,6 +121,7 @@ int sl_learn(sl_learner *learner, uint32_t c_ms, uint32_t p_ms, uint16_t n);
 int32_t sl_ln_q(uint32_t n);         /* Q16.16 ln(n), n >= 1 */
 uint32_t sl_inv_sqrt_q(uint16_t n);  /* Q16.16 1/sqrt(n), n >= 1 */
 uint32_t sl_isqrt(uint64_t x);       /* floor(sqrt(x)) */
+uint32_t sl_sqrt_q(uint64_t x);      /* Q16.16 sqrt of a Q16.16 x: isqrt(x << 16), x < 2^48 */
 uint32_t sl_pcg32_next(sl_pcg32 *rng);
 
 #ifdef __cplusplus

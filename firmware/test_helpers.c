@@ -1,7 +1,7 @@
 /*
  * test_helpers.c - host checks of the arithmetic helpers against their
  * definitions (docs/model.md, Functions): sl_isqrt is floor(sqrt(x)) for
- * every width it takes a fast path for, ln_q and inv_sqrt_q follow the
+ * any x, sl_sqrt_q is isqrt(x << 16) on both of its paths, ln_q and inv_sqrt_q follow the
  * table rules. Exit status 0 when all hold.  make unit
  */
 #include <stdio.h>
@@ -18,6 +18,13 @@ static uint64_t next(void)
     return rng;
 }
 
+static int sqrt_q_ok(uint64_t x)
+{
+    unsigned __int128 big = (unsigned __int128)x << 16;
+    unsigned __int128 r = sl_sqrt_q(x);
+    return r * r <= big && (r + 1) * (r + 1) > big;
+}
+
 static int isqrt_ok(uint64_t x)
 {
     unsigned __int128 r = sl_isqrt(x);
@@ -32,7 +39,11 @@ int main(void)
     for (i = 0; i < 2000000; i++) {
         uint64_t x = next() >> (next() & 63);
         failures += !isqrt_ok(x);
-        failures += !isqrt_ok(x & 0xFFFFFFFFFFULL); /* < 2^40: the 32-bit path */
+        failures += !isqrt_ok(x & 0xFFFFFFFFFFULL);
+        failures += !sqrt_q_ok(x & 0xFFFFFFULL) + !sqrt_q_ok(x >> 16); /* < 2^24: 32-bit path */
+    }
+    for (n = 0; n < (1u << 24); n += 1 + (n >> 12)) {
+        failures += !sqrt_q_ok(n) + !sqrt_q_ok(n ? n - 1 : 0);
     }
     for (n = 0; n < (1u << 20); n++) {
         uint64_t sq = (uint64_t)n * n;
