@@ -143,8 +143,8 @@ def report(fig: dict) -> str:
         )
     lines.append(
         f"Timer1 against the simulator's cycle counter around the same calls: spread "
-        f"{fig['timer_vs_simulator_cycles_spread']} cycles (an overflow interrupt served "
-        "after the count is read)"
+        f"{fig['timer_vs_simulator_cycles_spread']} cycles (at most one overflow "
+        "interrupt served after the count was read)"
     )
     return "\n".join(lines)
 

@@ -19,9 +19,9 @@
  * (values 512 B, counts 256 B, config 40 B, bonus statistics 28 B, PCG32
  * 16 B, the remembered stage 18 B); 512 + 256 scale with SL_STATES. The
  * tables (SL_LN 512 B, SL_INV_SQRT 1 KB) are in flash (PROGMEM) on the AVR.
- * Stack: under 200 B for a call (firmware/README.md: measured under simavr).
- * Time at 16 MHz: a decision 1 ms typical, 3.9 ms worst (every sensor
- * blocked, bonus for 8 learners); an update 0.8 ms worst.
+ * Stack: about 230 B for a call (firmware/README.md: measured under simavr).
+ * Time at 16 MHz: a decision 0.8 ms typical, 3.4 ms worst (every sensor
+ * blocked, bonus for 8 learners); an update 0.75 ms worst.
  *
  * Use
  *   sl_config cfg = {...};                 quantised once, on a host
