@@ -69,6 +69,8 @@ def _missing_tools(avr: bool) -> list[str]:
 
 def require_toolchain(avr: bool = True) -> None:
     """Raise `FirmwareError` naming every missing tool (the AVR ones when `avr`)."""
+    if not (FIRMWARE_DIR / "Makefile").is_file():
+        raise FirmwareError(f"no firmware sources at {FIRMWARE_DIR} (run from a source checkout)")
     missing = _missing_tools(avr)
     if missing:
         raise FirmwareError(
