@@ -2,18 +2,29 @@
  * harness_host.c - replays a trace file (stdin) through the C learner on
  * the host; writes "action v0 .. v7" per D record to stdout.
  *
- *   build/harness_host < trace.txt > decisions.txt
+ *   build/harness_host [-c] < trace.txt > decisions.txt
  *
- * Exit status 0, or 1 for a malformed trace or a D/L record before C and R.
+ * -c: also compare each decision with the trace's (the Python mode's) and
+ * stop at the first difference. Exit status 0, or 1 for a malformed trace,
+ * a D/L record before C and R, or (-c) a difference.
  */
 #include <stdio.h>
+#include <string.h>
 
 #include "swarm_learner.h"
 #include "trace.h"
 
-int main(void)
+static int same(const tr_record *rec, uint8_t action, const uint8_t votes[SL_LEARNERS])
+{
+    return action == rec->expected_action &&
+           memcmp(votes, rec->expected_votes, SL_LEARNERS) == 0;
+}
+
+int main(int argc, char **argv)
 {
     static sl_learner learner;
+    int check = argc > 1 && strcmp(argv[1], "-c") == 0;
+    long decisions = 0;
     tr_record rec = {0};
     int have_config = 0;
     int have_robot = 0;
@@ -22,6 +33,9 @@ int main(void)
     for (;;) {
         tr_kind kind = tr_read(stdin, &rec);
         if (kind == TR_END) {
+            if (check) {
+                fprintf(stderr, "%ld decisions, all as in the trace\n", decisions);
+            }
             return 0;
         }
         if (kind == TR_ERROR) {
@@ -45,6 +59,12 @@ int main(void)
             uint8_t action = sl_decide(&learner, rec.s, rec.block_mask, rec.learning, votes);
             printf("%u %u %u %u %u %u %u %u %u\n", action, votes[0], votes[1], votes[2],
                    votes[3], votes[4], votes[5], votes[6], votes[7]);
+            if (check && !same(&rec, action, votes)) {
+                fprintf(stderr, "trace line %ld: decision %ld differs from the trace's\n",
+                        rec.line, decisions);
+                return 1;
+            }
+            decisions++;
         } else if (sl_learn(&learner, rec.c_ms, rec.p_ms, rec.n) != 0) {
             fprintf(stderr, "trace line %ld: L without a remembered stage or tau = 0\n",
                     rec.line);

@@ -2,7 +2,8 @@
  * test_helpers.c - host checks of the arithmetic helpers against their
  * definitions (docs/model.md, Functions): sl_isqrt is floor(sqrt(x)) for
  * any x, sl_sqrt_q is isqrt(x << 16) on both of its paths, ln_q and inv_sqrt_q follow the
- * table rules. Exit status 0 when all hold.  make unit
+ * table rules; sl_learn's refusals and the state clamp. Exit status 0 when
+ * all hold.  make unit
  */
 #include <stdio.h>
 
@@ -61,6 +62,18 @@ int main(void)
         failures += sl_ln_q(1ul << n) != (int32_t)(n * 45426ul);
     }
     failures += sl_inv_sqrt_q(1) != 65536u || sl_inv_sqrt_q(256) != 4096u;
+    { /* sl_learn refuses without a stage or with tau = 0; states >= S are clamped */
+        static sl_learner learner;
+        static const sl_config config = {6554, 65536, 65536, 65536, 0, 1, 0, 0,
+                                         {65536, 0, 0, 0, 0}};
+        uint8_t states[SL_LEARNERS] = {0, 0, 0, 0, 0, 0, 0, 200};
+        sl_init(&learner, &config, 1, 2);
+        failures += sl_learn(&learner, 100, 900, 1) != -1 || learner.n_s != 0;
+        (void)sl_decide(&learner, states, 0xFF, 1, NULL);
+        failures += learner.states[7] != SL_STATES - 1;
+        failures += sl_learn(&learner, 0, 0, 1) != -1 || learner.n_s != 0;
+        failures += sl_learn(&learner, 100, 900, 1) != 0 || learner.n_s != 1;
+    }
     printf("%s: %ld failures\n", failures ? "FAIL" : "ok", failures);
     return failures != 0;
 }
