@@ -10,6 +10,9 @@ with the missing package named; it never skips them.
 
 from __future__ import annotations
 
+import re
+import subprocess
+
 import pytest
 
 from swarm_rl.fixedpoint import firmware, trace
@@ -96,6 +99,16 @@ SLOW_READINGS = {
         "ucb.bonus_scale": "range",
     },
 }
+
+
+def test_the_avr_build_links_no_floating_point_and_no_heap(build_dir):
+    out = firmware.build(("avr",), build_dir)
+    symbols = subprocess.run(
+        ["avr-nm", str(out / "firmware.elf")], capture_output=True, text=True, check=True
+    ).stdout
+    assert re.search(r"__\w+[sd]f\d?\b|__fix|__float|malloc", symbols) is None, symbols
+    size = firmware.avr_size(build_dir)
+    assert size["sram"] + 256 <= 1280  # static SRAM leaves room for the measured stack
 
 
 @pytest.mark.slow
