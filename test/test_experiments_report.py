@@ -222,3 +222,17 @@ def test_results_made_before_the_fresh_control_say_so(experiment, tmp_path: Path
     for row in rows.values():
         row.pop("fresh_pucks", None)
     assert "predate that protocol" in render_report(*args)
+
+
+def test_the_memory_table_matches_measured_bytes_to_the_variant_that_ran() -> None:
+    from swarm_rl.experiments.memory import _measured
+
+    rows = {
+        "a": {"method": "modular", "robot": "{}", "learner_bytes": 2088},
+        "b": {"method": "modular", "robot": '{"ucb.arithmetic": "fixed"}', "learner_bytes": 804},
+        "c": {"method": "modular", "robot": '{"method.state": "extended"}', "learner_bytes": 9256},
+    }
+    assert _measured(rows, "modular", "binary") == "2,088"
+    assert _measured(rows, "modular", "binary/fixed") == "804"
+    assert _measured(rows, "modular", "extended") == "9,256"
+    assert _measured(rows, "modular", "extended/fixed") == "–"

@@ -9,6 +9,8 @@ records its learner's arrays), as a cross-check.
 
 from __future__ import annotations
 
+import json
+
 from swarm_rl import memory as core
 from swarm_rl import registry
 
@@ -24,13 +26,25 @@ def fits(size_bytes: int) -> str:
     return ", ".join(names) if names else "none"
 
 
+def _variant(method: str, overrides: dict) -> str:
+    """Which of the method's declared variants a row's robot overrides ran ('' = none)."""
+    for name, settings in registry.get(method).variants.items():
+        if all(overrides.get(key) == value for key, value in settings.items()):
+            return name
+    return ""
+
+
 def _measured(rows: dict, method: str, state: str) -> str:
-    sizes = {
-        row["learner_bytes"]
-        for row in rows.values()
-        if row["method"] == method
-        and ('"method.state": "extended"' in row["robot"]) == (state == "extended")
-    }
+    # state "binary" or "extended", a variant after a slash ("binary/fixed")
+    base, _, variant = state.partition("/")
+    sizes = set()
+    for row in rows.values():
+        if row["method"] != method:
+            continue
+        overrides = json.loads(row["robot"] or "{}")
+        same_state = overrides.get("method.state", "binary") == base
+        if same_state and _variant(method, overrides) == variant:
+            sizes.add(row["learner_bytes"])
     return ", ".join(f"{size:,}" for size in sorted(sizes)) if sizes else "–"
 
 
