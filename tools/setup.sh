@@ -68,7 +68,37 @@ else
     echo "$req_hash" > "$stamps/requirements"
 fi
 
-# ---- 3. the interface package ------------------------------------------------
+# ---- 3. the interface packages ----------------------------------------------
+# build_interfaces NAME SOURCE_DIR: generate and build an ament_cmake
+# interface package into the venv.
+build_interfaces() {
+    local name=$1 src=$2 build=$root/build/$1 log=$root/build/$1.log
+    rm -rf "$build"
+    mkdir -p "$build"
+    if ! AMENT_PREFIX_PATH=$venv cmake -S "$src" -B "$build" \
+        -DCMAKE_PREFIX_PATH="$venv" -DCMAKE_INSTALL_PREFIX="$venv" \
+        -DPython3_EXECUTABLE="$vpy" -DBUILD_TESTING=OFF >"$log" 2>&1 ||
+       ! AMENT_PREFIX_PATH=$venv cmake --build "$build" -j "$(nproc)" >>"$log" 2>&1 ||
+       ! cmake --install "$build" >>"$log" 2>&1; then
+        tail -n 40 "$log" >&2
+        echo "[setup] building $name failed; full log: $log" >&2
+        exit 1
+    fi
+    "$vpy" -c "import $name.msg"
+}
+# tf2_msgs has no wheel: the vendored stand-in (TFMessage only), unless the
+# real one is there. Rebuilt with the ROS wheels it builds against.
+tf_hash=$(digest <(grep '^ros-' "$root/requirements.lock") "$root/tools/fix_rosidl_cmake.py" \
+    "$root"/vendor/tf2_msgs/package.xml "$root"/vendor/tf2_msgs/CMakeLists.txt \
+    "$root"/vendor/tf2_msgs/msg/*.msg)
+if "$vpy" -c 'import tf2_msgs.msg' 2>/dev/null &&
+   { [[ ! -f $stamps/tf2_msgs ]] || fresh tf2_msgs "$tf_hash"; }; then
+    say "interface package tf2_msgs there"   # the real one, or the stand-in up to date
+else
+    say "building interface package tf2_msgs (vendor/tf2_msgs: TFMessage)"
+    build_interfaces tf2_msgs "$root/vendor/tf2_msgs"
+    echo "$tf_hash" > "$stamps/tf2_msgs"
+fi
 # Rebuilt when the messages or the ROS wheels they build against change.
 msg_hash=$(digest <(grep '^ros-' "$root/requirements.lock") "$root/tools/fix_rosidl_cmake.py" \
     "$root"/msg_defs/package.xml "$root"/msg_defs/CMakeLists.txt "$root"/msg_defs/msg/*.msg)
@@ -76,20 +106,7 @@ if fresh interfaces "$msg_hash" && "$vpy" -c 'import swarm_msgs.msg' 2>/dev/null
     say "interface package swarm_msgs up to date"
 else
     say "building interface package swarm_msgs (msg_defs/)"
-    build=$root/build/msg_defs
-    rm -rf "$build"
-    log=$root/build/msg_defs.log
-    mkdir -p "$build"
-    if ! AMENT_PREFIX_PATH=$venv cmake -S "$root/msg_defs" -B "$build" \
-        -DCMAKE_PREFIX_PATH="$venv" -DCMAKE_INSTALL_PREFIX="$venv" \
-        -DPython3_EXECUTABLE="$vpy" -DBUILD_TESTING=OFF >"$log" 2>&1 ||
-       ! AMENT_PREFIX_PATH=$venv cmake --build "$build" -j "$(nproc)" >>"$log" 2>&1 ||
-       ! cmake --install "$build" >>"$log" 2>&1; then
-        tail -n 40 "$log" >&2
-        echo "[setup] building msg_defs failed; full log: $log" >&2
-        exit 1
-    fi
-    "$vpy" -c 'import swarm_msgs.msg'
+    build_interfaces swarm_msgs "$root/msg_defs"
     echo "$msg_hash" > "$stamps/interfaces"
 fi
 

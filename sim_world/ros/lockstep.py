@@ -29,6 +29,10 @@ Lockstep protocol (mode ``lockstep``):
 Mode ``realtime``: the world ticks on a wall-clock timer whatever arrives;
 each robot's newest valid command (for the current tick or an earlier one)
 is used until it is older than ``command_timeout``, then a zero command.
+A ``geometry_msgs/Twist`` on ``/robot_<i>/cmd_vel`` (`offer_twist`: a
+teleop or any stock controller) takes precedence over the robot's lockstep
+command while it is not older than ``command_timeout``; the LED state stays
+the controller's (off without one).
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from __future__ import annotations
 import logging
 from collections import Counter
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -62,6 +67,14 @@ class _Slot:
     present: bool = True
     writer: object = None  # the sender whose commands this robot follows
     writer_heard: float = -np.inf  # wall time of its newest message, s
+    twist: CheckedCommand | None = None  # the newest cmd_vel (realtime only)
+    twist_received: float = -np.inf  # its wall time, s
+
+
+def _twist_command(robot: int, linear: float, angular: float) -> SimpleNamespace:
+    """A cmd_vel Twist in the shape `check_command` reads (robot id, twist, LED off)."""
+    twist = SimpleNamespace(linear=SimpleNamespace(x=linear), angular=SimpleNamespace(z=angular))
+    return SimpleNamespace(robot_id=robot, led_state=0, twist=twist)
 
 
 class CommandCollector:
@@ -155,6 +168,22 @@ class CommandCollector:
             slot.received = now
             self._waiting.discard(robot)
 
+    def offer_twist(self, robot: int, linear: float, angular: float, now: float) -> None:
+        """Take a cmd_vel Twist for robot `robot` (m/s, rad/s) received at `now` (realtime only).
+
+        Checked as a command is (NaN dropped, speeds clamped, counted); the
+        robot counts as present.
+        """
+        if not self.realtime or not 0 <= robot < self.robots:
+            return
+        msg = _twist_command(robot, linear, angular)
+        checked = check_command(msg, robot, self.limits)
+        for problem in checked.problems:
+            self.count(robot, problem)
+        if checked.usable:
+            slot = self._slots[robot]
+            slot.twist, slot.twist_received, slot.present = checked, now, True
+
     def awaiting(self) -> bool:
         """True while a present robot has not answered the current tick (O(1))."""
         return bool(self._waiting)
@@ -194,6 +223,12 @@ class CommandCollector:
             if self.realtime and command is not None and now - slot.received > self.timeout:
                 self.count(i, STALE)
                 command = slot.command = None
+            if slot.twist is not None:
+                if now - slot.twist_received <= self.timeout:
+                    led[i] = command.led if command is not None else 0
+                    linear[i], angular[i] = slot.twist.linear, slot.twist.angular
+                    continue
+                slot.twist = None  # a stopped teleop: the controller drives again
             if command is None:
                 if self.realtime or i not in self._expected:
                     self.counts[(i, ABSENT)] += 1

@@ -13,6 +13,12 @@ Topics (robot ``i`` runs in namespace ``/robot_<i>``):
 - ``/world/events``           swarm_msgs/WorldEvents       arena, one per tick (also empty)
 - ``/world/markers``          visualization_msgs/MarkerArray arena, a few per simulated second
 - ``/world/status``           std_msgs/String (JSON)       arena, counters, about once per second
+- ``/robot_<i>/scan``         sensor_msgs/LaserScan        arena, one per tick (standard)
+- ``/robot_<i>/odom``         nav_msgs/Odometry            arena, one per tick (ground truth)
+- ``/robot_<i>/cmd_vel``      geometry_msgs/Twist          anyone -> arena (real-time mode)
+- ``/tf``                     tf2_msgs/TFMessage           arena, robot_<i>/odom -> base_link
+- ``/tf_static``              tf2_msgs/TFMessage           arena, arena -> robot_<i>/odom, once
+- ``/diagnostics``            diagnostic_msgs/DiagnosticArray arena, the status counters
 - ``/swarm/announce``         swarm_msgs/Announce          controllers, one per robot (handshake)
 - ``/swarm/recorder``         swarm_msgs/Announce          recorders (handshake, liveliness)
 - ``/swarm/run``              swarm_msgs/Announce          arena, its run id (handshake)
@@ -31,19 +37,28 @@ from rclpy.qos import (
 
 from sim_world.ros.names import (
     ANNOUNCE,
+    ARENA_FRAME,
     CLOCK,
+    CMD_VEL,
     COMMAND,
     DECISION,
+    DIAGNOSTICS,
     EVENTS,
     MARKERS,
     NAMESPACE_PREFIX,
     OBSERVATION,
+    ODOM,
     RECORDER_ANNOUNCE,
     ROBOT_TOPICS,
     RUN,
+    SCAN,
+    STANDARD_ROBOT_TOPICS,
     STATUS,
+    TF,
+    TF_STATIC,
     frame_id,
     namespace,
+    odom_frame,
     robot_from_namespace,
     robot_topic,
 )
@@ -52,16 +67,21 @@ __all__ = [
     "ANNOUNCE",
     "ANNOUNCE_READER",
     "ANNOUNCE_WRITER",
+    "ARENA_FRAME",
     "CLOCK",
     "CLOCK_QOS",
+    "CMD_VEL",
     "COMMAND",
+    "COMMAND_INPUT",
     "DECISION",
+    "DIAGNOSTICS",
     "EVENTS",
     "LATCHED",
     "LOCKSTEP",
     "MARKERS",
     "NAMESPACE_PREFIX",
     "OBSERVATION",
+    "ODOM",
     "RECORDER",
     "RECORDER_ANNOUNCE",
     "RECORDER_LEASE",
@@ -70,9 +90,15 @@ __all__ = [
     "RECORDS",
     "ROBOT_TOPICS",
     "RUN",
+    "SCAN",
+    "STANDARD",
+    "STANDARD_ROBOT_TOPICS",
     "STATUS",
+    "TF",
+    "TF_STATIC",
     "frame_id",
     "namespace",
+    "odom_frame",
     "robot_from_namespace",
     "robot_topic",
 ]
@@ -104,6 +130,20 @@ LATCHED = QoSProfile(
     depth=1,
     reliability=ReliabilityPolicy.RELIABLE,
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+
+# The standard topics (scan, odom, /tf, /diagnostics): as LOCKSTEP, so that
+# a lagging recorder loses none; a best-effort viewer (RViz's sensor QoS)
+# matches a reliable writer too. /tf_static is LATCHED, as tf2 has it.
+STANDARD = LOCKSTEP
+
+# robot_<i>/cmd_vel, read by the arena: reliable writers (teleop_twist_keyboard)
+# and best-effort ones alike match a best-effort reader; only the newest counts.
+COMMAND_INPUT = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=10,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
 )
 
 # The recorder's readers: reliable, deep, volatile (a transient-local
