@@ -9,6 +9,8 @@ arena:
   duration: 0.0           # simulated s to run; 0 = until stopped
   marker_period: 1.0      # simulated s between /world/markers
   status_period: 1.0      # simulated s between /world/status
+  standard_topics: true   # also robot_<i>/scan, odom, cmd_vel (realtime), /tf, /diagnostics
+  wait_for_controllers: true  # false: tick 0 at once (drive robots through cmd_vel)
   recorders: 0            # recorders to wait for before tick 0
 controller:
   policy_in: ""           # learner state to load ("" = fresh)

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from geometry_msgs.msg import Twist
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -47,6 +48,7 @@ from sim_world.ros.handshake import ArenaHandshake, StartupError
 from sim_world.ros.lockstep import CommandCollector
 from sim_world.ros.markers import ArenaMarkers
 from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
+from sim_world.ros.standard import StandardTopics
 from sim_world.types import Command
 
 log = logging.getLogger("arena")
@@ -105,6 +107,17 @@ class ArenaNode(Node):
             )
             for i, name in enumerate(self.command_topics)
         ]
+        self.standard = StandardTopics(self, config, robots) if settings.standard_topics else None
+        if self.standard is not None and settings.mode == "realtime":
+            self.twist_subs = [
+                self.create_subscription(
+                    Twist,
+                    topics.robot_topic(i, topics.CMD_VEL),
+                    functools.partial(self._on_twist, i),
+                    topics.COMMAND_INPUT,
+                )
+                for i in range(robots)
+            ]
         self.handshake = ArenaHandshake(self, settings.recorders)
         self.delivered_total = 0
         self.ticks = 0
@@ -123,6 +136,9 @@ class ArenaNode(Node):
             self.collector.count(robot, REFUSED)
         else:
             self.collector.offer(robot, msg, time.monotonic(), msg.sender)
+
+    def _on_twist(self, robot: int, msg: Twist) -> None:
+        self.collector.offer_twist(robot, msg.linear.x, msg.angular.z, time.monotonic())
 
     # ---- start-up --------------------------------------------------------------
     def wait_for_controllers(self, executor: Any, stop: runtime.StopFlag) -> None:
@@ -230,16 +246,22 @@ class ArenaNode(Node):
         }
 
     def publish_status(self, sim_time: float, final: bool) -> None:
-        """Publish the counters as JSON on /world/status (`final` marks the last one)."""
+        """Publish the counters on /world/status (JSON) and /diagnostics (`final`: the last)."""
         status = self.status(sim_time) | {"final": final}
         self.status_pub.publish(String(data=json.dumps(status, sort_keys=True)))
+        if self.standard is not None:
+            self.standard.publish_diagnostics(status, sim_time)
 
     def run(self, executor: Any, stop: runtime.StopFlag) -> dict[str, Any]:
         """Reset the world with the seed and tick until `stop` or the configured duration."""
         self.wait_for_controllers(executor, stop)
         observation, _ = self.world.reset(seed=self.seed)
-        log.info("all %d controllers announced and matched; running (%s)", self.robots,
-                 self.settings.mode)  # fmt: skip
+        if self.settings.wait_for_controllers:
+            log.info("all %d controllers announced and matched; running (%s)", self.robots,
+                     self.settings.mode)  # fmt: skip
+        else:
+            log.info("running (%s) without waiting for controllers (arena.wait_for_controllers "
+                     "is false)", self.settings.mode)  # fmt: skip
         realtime = self.settings.mode == "realtime"
         period, started = self.config.dt, time.monotonic()
         self.started = started
@@ -253,6 +275,8 @@ class ArenaNode(Node):
             self.publish_observation(observation)
             self.report(pending)  # the previous tick's, while the robots think
             pending = None
+            if self.standard is not None:
+                self.standard.publish(observation)
             tick_end = started + (self.ticks + 1) * period if realtime else None
             self.collect(executor, stop, tick_end)
             if self.collector.duplicated:

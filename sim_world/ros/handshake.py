@@ -63,13 +63,16 @@ class ArenaHandshake:
         self.run_pub = node.create_publisher(Announce, topics.RUN, topics.ANNOUNCE_WRITER)
         published = [topics.CLOCK, topics.EVENTS, topics.MARKERS, topics.STATUS]
         published += [topics.robot_topic(i, topics.OBSERVATION) for i in range(node.robots)]
+        published += node.standard.names() if node.standard is not None else []
         self.run_pub.publish(Announce(
             role=Announce.ROLE_ARENA, protocol=PROTOCOL, robot_ids=list(range(node.robots)),
             sender=self.run, run=self.run, node=node.get_fully_qualified_name(),
             publishes=published, settings=json.dumps(node.config.model_dump(mode="json")),
         ))  # fmt: skip
-        log.info("run %016x: waiting for the announcements of %d controllers%s", self.run,
-                 node.robots, f" and {recorders} recorder(s)" if recorders else "")  # fmt: skip
+        if node.settings.wait_for_controllers or recorders:
+            log.info("run %016x: waiting for the announcements of %s%s", self.run,
+                     f"{node.robots} controllers" if node.settings.wait_for_controllers else "",
+                     f" and {recorders} recorder(s)" if recorders else "")  # fmt: skip
 
     # ---- what is heard ---------------------------------------------------------
     def _on_controller(self, msg: Announce) -> None:
@@ -133,6 +136,8 @@ class ArenaHandshake:
             if error := self.roster.duplicate_error():
                 raise StartupError(error)
             missing, unmatched = self.roster.missing(), self.unmatched()
+            if not self.node.settings.wait_for_controllers:
+                missing, unmatched = [], []
             recorders = self.recorders_ready()
             if not missing and not unmatched and recorders:
                 self.started = True

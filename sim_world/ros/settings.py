@@ -39,6 +39,12 @@ class ArenaNodeConfig(Config):
     """Simulated seconds between /world/markers messages."""
     status_period: Seconds = 1.0
     """Simulated seconds between /world/status messages."""
+    standard_topics: bool = True
+    """Publish the standard interfaces too: robot_<i>/scan and robot_<i>/odom, /tf,
+    /tf_static, /diagnostics, and (realtime) take robot_<i>/cmd_vel; docs/ros.md."""
+    wait_for_controllers: bool = True
+    """Start only when every robot's controller announced itself (false: at once;
+    robots without one stand still until a command or a cmd_vel arrives)."""
     recorders: Annotated[int, Field(ge=0)] = 0
     """Recorders to wait for at start-up (each announces itself on /swarm/recorder).
 

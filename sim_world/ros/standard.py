@@ -178,9 +178,8 @@ class StandardTopics:
             odom = Odometry()
             odom.header.frame_id, odom.child_frame_id = topics.odom_frame(i), topics.frame_id(i)
             self.odoms.append(odom)
-        self.tf = TFMessage(
-            transforms=[_transform(topics.odom_frame(i), topics.frame_id(i)) for i in range(robots)]
-        )
+        frames = [(topics.odom_frame(i), topics.frame_id(i)) for i in range(robots)]
+        self.tf = TFMessage(transforms=[_transform(parent, child) for parent, child in frames])
         self.previous: np.ndarray | None = None  # the pose of the previous tick
 
     def names(self) -> list[str]:
