@@ -67,6 +67,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--policy-in", help="learner state per robot to load, {robot} = id")
     p.add_argument("--policy-out", help="learner state per robot to save, {robot} = id")
     p.add_argument("--no-record", action="store_true", help="run without the recorder")
+    p.add_argument("--bag-time", choices=("sim", "receive"), default="sim",
+                   help="bag log times: simulated (default) or wall receive time")  # fmt: skip
+    p.add_argument("--no-standard", action="store_true",
+                   help="no scan, odom, /tf, /diagnostics, cmd_vel (standard_topics)")  # fmt: skip
     p.add_argument("--startup-timeout", type=float, default=120.0, help="wall s (120)")
     p.add_argument("--allow-network", action="store_true", help="run DDS un-isolated")
     p.add_argument("--quiet", action="store_true", help="do not echo the arena's log")
@@ -117,6 +121,8 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
             str(options.out / "bag"),
             "--robots",
             str(options.robots),
+            "--log-time",
+            options.bag_time,
         ]
     per = options.robots if options.hosted else options.per_process
     ctl = [py, processes.executable("swarm_rl", "controller"), *common]
@@ -138,6 +144,7 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
         "--mode", options.mode, "--summary", str(options.out / "arena_summary.json"),
         "--ros-args", "-p", f"arena.recorders:={0 if options.no_record else 1}",
         "-p", f"arena.startup_timeout:={float(options.startup_timeout)}",
+        "-p", f"arena.standard_topics:={str(not options.no_standard).lower()}",
     ]  # fmt: skip
     return out
 

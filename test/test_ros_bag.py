@@ -68,6 +68,8 @@ def test_bag_is_mcap_with_metadata_and_every_topic(bag: Path) -> None:
     topics = {t["topic_metadata"]["name"]: t for t in info["topics_with_message_count"]}
     expected = {"/clock", "/world/events", "/world/markers", "/world/status"}
     expected |= {f"/robot_{i}/{n}" for i in range(ROBOTS) for n in ("observation", "command")}
+    expected |= {"/tf", "/tf_static", "/diagnostics"}  # the standard ones (issue 13)
+    expected |= {f"/robot_{i}/{n}" for i in range(ROBOTS) for n in ("scan", "odom")}
     assert expected <= topics.keys()
     assert topics["/clock"]["message_count"] > 50
     assert topics["/robot_0/observation"]["topic_metadata"]["serialization_format"] == "cdr"
@@ -221,7 +223,9 @@ def test_offered_qos_is_recorded_for_topics_seen_before_their_publisher(tmp_path
     topics = info["rosbag2_bagfile_information"]["topics_with_message_count"]
     empty = [t["topic_metadata"]["name"] for t in topics if not t["topic_metadata"][
         "offered_qos_profiles"]]  # fmt: skip
-    assert len(topics) == 10 and empty == [], empty  # 7, and the handshake's 3 (/swarm/...)
+    # 7, the handshake's 3 (/swarm/...) and the standard 5 (scan, odom, /tf, /tf_static,
+    # /diagnostics)
+    assert len(topics) == 15 and empty == [], empty
 
 
 def test_a_recorders_bag_cut_off_mid_write_is_recovered(bag: Path, tmp_path: Path) -> None:

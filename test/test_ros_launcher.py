@@ -57,3 +57,12 @@ def test_hosted_and_grouped_layouts() -> None:
     assert grouped == ["controller_0-1", "controller_2-3", "controller_4"]
     plan = _plan("--robots", "2", "--no-record")
     assert "recorder" not in plan and "arena.recorders:=0" in plan["arena"]
+
+
+def test_bag_time_and_standard_topics_reach_the_recorder_and_the_arena() -> None:
+    plan = _plan("--robots", "2")
+    assert plan["recorder"][-2:] == ["--log-time", "sim"]
+    assert "arena.standard_topics:=true" in plan["arena"]
+    plan = _plan("--robots", "2", "--bag-time", "receive", "--no-standard")
+    assert plan["recorder"][-2:] == ["--log-time", "receive"]
+    assert "arena.standard_topics:=false" in plan["arena"]

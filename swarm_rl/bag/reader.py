@@ -3,7 +3,8 @@
 Reads with `rosbags.highlevel.AnyReader`, which decodes every message from
 the definitions stored in the bag itself, so no ROS installation is needed
 to inspect a run. Everything is keyed by the simulated tick the messages
-carry, not by receive times.
+carry, not by log times (simulated or receive times, see
+`swarm_rl.ros.recorder`).
 """
 
 from __future__ import annotations
@@ -65,7 +66,7 @@ class Run:
     counts: dict[str, int]
     types: dict[str, str]
     wall_duration: float
-    """Seconds between the first and the last message's receive time."""
+    """Wall seconds between the first and the last message's receive time."""
     robots: int
     ticks: np.ndarray
     dt: float
@@ -227,4 +228,18 @@ def read_run(path: str | Path, robots: int = 0, progress: bool = False) -> Run:
             raise
         raise BagError(f"{bag}: cannot read the bag: {error}") from error
     wall = 0.0 if first is None else (last - first) * 1e-9
+    custom = custom_data(bag)
+    if custom.get("swarm_rl.log_time") == "sim":  # log times are simulated: wall time kept apart
+        wall = float(custom.get("swarm_rl.wall_seconds", 0.0))
     return collect.run(bag, dict(sorted(counts.items())), types, wall, robots)
+
+
+def custom_data(bag: Path) -> dict[str, str]:
+    """``custom_data`` of the bag's ``metadata.yaml`` ({} without one)."""
+    import yaml
+
+    try:
+        meta = yaml.safe_load((bag / "metadata.yaml").read_text())
+    except (OSError, yaml.YAMLError):
+        return {}
+    return dict(meta.get("rosbag2_bagfile_information", {}).get("custom_data") or {})

@@ -5,8 +5,15 @@ here): it watches the ROS graph, subscribes to each new topic with a raw
 subscription (the CDR bytes as they travelled), and writes them with the
 `rosbags` library, message definitions and type hashes included, so
 ``ros2 bag info``, Foxglove and `rosbags`/`mcap` readers all open the bag.
-Timestamps are receive times on the wall clock, as rosbag2 records them; the
-simulated time of each message is in its header or on ``/clock``.
+Log times (`--log-time`) are simulated by default: each message is logged
+at the time of the newest ``/clock`` the recorder has received, the
+simulated time of the tick (a message of tick k that overtakes tick k's
+``/clock`` is logged one tick early; those before the first ``/clock`` at 0),
+so a replay or the Foxglove timeline shows simulated seconds. ``--log-time
+receive`` keeps the wall-clock receive times rosbag2 records.
+``metadata.yaml``'s ``custom_data`` says which (``swarm_rl.log_time``) and
+how many wall seconds lay between the first and last message received
+(``swarm_rl.wall_seconds``).
 
 On SIGINT or SIGTERM it stops subscribing, writes what it received and
 closes the bag (the MCAP summary and ``metadata.yaml``), so the bag is
@@ -36,6 +43,7 @@ from __future__ import annotations
 import json
 import logging
 import secrets
+import struct
 import time
 from collections import Counter
 from pathlib import Path
@@ -64,9 +72,12 @@ class Recorder(Node):
     module docstring.
     """
 
-    def __init__(self, writer: Writer, robots: int = 0) -> None:
+    def __init__(self, writer: Writer, robots: int = 0, log_time: str = "sim") -> None:
         super().__init__("recorder")
         self.writer = writer
+        self.sim_time = log_time == "sim"
+        self.clock_ns = 0  # the newest /clock received, simulated ns
+        self.first_ns = self.last_ns = 0  # wall ns of the first and the last message
         self.types = TypeStore()
         self.connections: dict[str, object] = {}
         self.counts: Counter[str] = Counter()
@@ -170,8 +181,26 @@ class Recorder(Node):
     def _write(self, topic: str, data: bytes) -> None:
         if self.closed:
             return
-        self.writer.write(self.connections[topic], time.time_ns(), data)
+        now = self.last_ns = time.time_ns()
+        self.first_ns = self.first_ns or now
+        if topic == topics.CLOCK:
+            self.clock_ns = clock_nanoseconds(data)
+        self.writer.write(self.connections[topic], self.clock_ns if self.sim_time else now, data)
         self.counts[topic] += 1
+
+    def wall_seconds(self) -> float:
+        """Wall seconds between the first and the last message received."""
+        return (self.last_ns - self.first_ns) * 1e-9
+
+
+def clock_nanoseconds(data: bytes) -> int:
+    """The time of a rosgraph_msgs/Clock from its CDR bytes, ns.
+
+    After the 4-byte encapsulation header (its second byte 1: little endian)
+    come ``int32 sec`` and ``uint32 nanosec``.
+    """
+    sec, nanosec = struct.unpack_from("<iI" if data[1] & 1 else ">iI", data, 4)
+    return sec * 1_000_000_000 + nanosec
 
 
 def main(args: list[str] | None = None) -> None:
@@ -180,6 +209,8 @@ def main(args: list[str] | None = None) -> None:
     parser = runtime.parser("recorder", "Record every topic of the run into a rosbag2 bag (MCAP).")
     parser.add_argument("--out", required=True, type=Path, help="bag directory (must not exist)")
     parser.add_argument("--robots", type=int, default=0, help="robots in the run (0: unknown)")
+    parser.add_argument("--log-time", choices=("sim", "receive"), default="sim",
+                        help="simulated (the newest /clock; default) or receive time")  # fmt: skip
     options = parser.parse_args(own)
     if options.out.exists():
         parser.error(f"--out {options.out}: already exists; rosbag2 bags are never overwritten")
@@ -193,7 +224,8 @@ def main(args: list[str] | None = None) -> None:
         parser.exit(2, f"recorder: --out {options.out}: cannot create the bag: {error.strerror}\n")
     # provenance (issue 12): the code that made the run, in metadata.yaml's custom_data
     writer.set_custom_data("swarm_rl.code_version", code_version())
-    node = Recorder(writer, options.robots)
+    writer.set_custom_data("swarm_rl.log_time", options.log_time)
+    node = Recorder(writer, options.robots, options.log_time)
     executor = runtime.make_executor()
     executor.add_node(node)
     try:
@@ -203,6 +235,7 @@ def main(args: list[str] | None = None) -> None:
         node.announcer.leave()  # stopped on purpose: the arena need not stop the run
         if hashes := node.settings_hashes():
             writer.set_custom_data("swarm_rl.settings_hash", hashes)
+        writer.set_custom_data("swarm_rl.wall_seconds", f"{node.wall_seconds():.3f}")
         writer.close()
         total = sum(node.counts.values())
         log.info(
