@@ -28,6 +28,7 @@ def _data_files() -> list[tuple[str, list[str]]]:
         files.append((f"lib/{pkg}", _files(f"resource/lib/{pkg}/*")))
     files.append(("share/swarm_rl/config", _files("config/*.yaml")))
     files.append(("share/swarm_rl/launch", _files("launch_scripts/*.launch.py")))
+    files.append(("share/swarm_rl/viz", _files("viz/*")))
     return [(dest, srcs) for dest, srcs in files if srcs]
 
 

@@ -64,6 +64,7 @@ class ArenaHandshake:
         published = [topics.CLOCK, topics.EVENTS, topics.MARKERS, topics.STATUS]
         published += [topics.robot_topic(i, topics.OBSERVATION) for i in range(node.robots)]
         published += node.standard.names() if node.standard is not None else []
+        self.published = published  # what the arena announces it publishes
         self.run_pub.publish(Announce(
             role=Announce.ROLE_ARENA, protocol=PROTOCOL, robot_ids=list(range(node.robots)),
             sender=self.run, run=self.run, node=node.get_fully_qualified_name(),
