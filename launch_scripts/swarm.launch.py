@@ -1,49 +1,122 @@
 # ruff: noqa: N999  (ROS launch files are named <name>.launch.py)
 """ROS 2 launch file for a real install, mirroring ``python -m launch_scripts.swarm``.
 
-``ros2 launch swarm_rl swarm.launch.py robots:=16 method:=modular duration:=180 out:=runs/demo``
+``ros2 launch swarm_rl swarm.launch.py robots:=16 method:=modular duration:=180``
 
-Starts the recorder, one controller per robot (namespace ``/robot_<i>``) and
-the arena, which stops after ``duration`` simulated seconds (then stop the
-launch with Ctrl-C; the recorder closes its bag on SIGINT). Needs launch and
-launch_ros, which the development machines cannot install: there
-``test/test_ros_launch_file.py`` runs the nodes this file describes, without
-launch itself.
+Every option of the launcher is a launch argument of the same name (dashes
+as underscores; the flags ``--hosted``, ``--no-record``, ``--no-standard``,
+``--quiet`` are ``hosted:=true``, ``record:=false``, ``standard:=false``,
+``quiet:=true``), plus ``params_file:=FILE``, a ROS parameters file handed
+to every node (``world.*``, ``arena.*``, ``robot.*``, ``controller.*``
+keys). ``out`` defaults to a new ``runs/launch-YYYYmmdd-HHMMSS`` (created at
+launch time): the bag goes to ``<out>/bag``, the arena's counters to
+``<out>/arena_summary.json``. When the arena finishes (after ``duration``
+simulated seconds, or on a fault) the launch shuts down: launch sends
+SIGINT to the controllers and the recorder, which closes its bag.
+
+Not mapped: ``--allow-network`` (launch never isolates DDS; keep runs apart
+with ``ROS_DOMAIN_ID`` on a real install). Unlike the launcher, the launch
+does not print the bag's summary (``python -m swarm_rl.bag summary OUT``).
+launch and launch_ros cannot be installed on the development machines:
+there ``test/test_ros_launch_file.py`` evaluates this file with stand-ins
+for the launch API and runs the nodes it describes, without launch itself.
 """
 
+import os
+import time
+
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, OpaqueFunction
+from launch.actions import DeclareLaunchArgument, EmitEvent, OpaqueFunction, RegisterEventHandler
+from launch.event_handlers import OnProcessExit
+from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-ARGUMENTS = {
+ARGUMENTS = {  # name: (default, description); the launcher's options and defaults
     "robots": ("16", "number of robots"),
     "method": ("modular", "collision-avoidance method (robot.method.name)"),
-    "duration": ("180", "simulated seconds; 0 runs until stopped"),
-    "seed": ("0", "root seed"),
+    "reward": ("", "reward: delta, omega or ei ('' = robot.yaml's)"),
     "arena": ("arena1", "arena name in world.yaml"),
-    "out": ("runs/launch/bag", "bag directory (must not exist)"),
+    "seed": ("0", "root seed"),
+    "duration": ("180", "simulated seconds"),
+    "out": ("", "run directory ('' = runs/launch-<date>-<time>)"),
+    "mode": ("lockstep", "lockstep or realtime"),
+    "learning": ("on", "on or off"),
+    "hosted": ("false", "true: all robots in one controller process"),
+    "per_process": ("1", "robots per controller process (when not hosted)"),
+    "policy_in": ("", "learner state per robot to load, {robot} = id"),
+    "policy_out": ("", "learner state per robot to save, {robot} = id"),
+    "record": ("true", "false: no recorder (the launcher's --no-record)"),
+    "bag_time": ("sim", "bag log times: sim or receive"),
+    "standard": ("true", "false: no scan, odom, /tf, /diagnostics, cmd_vel (--no-standard)"),
+    "startup_timeout": ("120", "wall seconds to wait for every node at start-up"),
+    "quiet": ("false", "true: the arena's log to the log file, not the screen"),
+    "params_file": ("", "ROS parameters file for every node ('' = none)"),
 }
+
+
+def _true(text: str) -> bool:
+    return text.strip().lower() in ("true", "1", "yes", "on")
+
+
+def _groups(robots: int, per_process: int) -> list[list[int]]:
+    ids = list(range(robots))
+    return [ids[i : i + per_process] for i in range(0, robots, per_process)]
+
+
+def _controllers(value: dict, common: list, parameters: list) -> list:
+    robots = int(value["robots"])
+    per = robots if _true(value["hosted"]) else int(value["per_process"])
+    args = [*common, "--method", value["method"], "--learning", value["learning"]]
+    for flag, name in (("--reward", "reward"), ("--policy-in", "policy_in"),
+                       ("--policy-out", "policy_out")):  # fmt: skip
+        if value[name]:
+            args += [flag, value[name]]
+    nodes = []
+    for ids in _groups(robots, per):
+        if len(ids) == 1:  # one robot: its namespace gives its id, as `ros2 run` would
+            nodes.append(Node(package="swarm_rl", executable="controller", name="controller",
+                              namespace=f"robot_{ids[0]}", output="log", arguments=args,
+                              parameters=parameters))  # fmt: skip
+        else:  # one process hosting several robots' nodes, each in its own namespace
+            nodes.append(Node(package="swarm_rl", executable="controller", output="log",
+                              arguments=[*args, "--robots", f"{ids[0]}-{ids[-1]}"],
+                              parameters=parameters))  # fmt: skip
+    return nodes
 
 
 def _nodes(context):
     value = {name: LaunchConfiguration(name).perform(context) for name in ARGUMENTS}
-    robots, seed = int(value["robots"]), int(value["seed"])
-    common = ["--seed", str(seed), "--arena", value["arena"]]
-    nodes = [
-        Node(package="swarm_rl", executable="recorder", name="recorder", output="screen",
-             arguments=["--out", value["out"], "--robots", str(robots)]),
-        Node(package="sim_world", executable="arena", name="arena", output="screen",
-             arguments=[*common, "--robots", str(robots), "--duration", value["duration"]],
-             parameters=[{"arena.recorders": 1}]),
-    ]  # fmt: skip
-    for robot in range(robots):
-        nodes.append(Node(
-            package="swarm_rl", executable="controller", name="controller",
-            namespace=f"robot_{robot}", output="log",
-            arguments=[*common, "--method", value["method"]],
-        ))  # fmt: skip
-    return nodes
+    out = value["out"] or time.strftime("runs/launch-%Y%m%d-%H%M%S")
+    os.makedirs(out, exist_ok=True)
+    record = _true(value["record"])
+    parameters = [value["params_file"]] if value["params_file"] else []
+    common = ["--seed", value["seed"], "--arena", value["arena"]]
+    duration = str(float(value["duration"]))  # as the launcher writes it
+    arena = Node(
+        package="sim_world", executable="arena", name="arena",
+        output="log" if _true(value["quiet"]) else "screen",
+        arguments=[*common, "--robots", value["robots"], "--duration", duration,
+                   "--mode", value["mode"], "--summary", os.path.join(out, "arena_summary.json")],
+        parameters=[*parameters, {
+            "arena.recorders": 1 if record else 0,
+            "arena.startup_timeout": float(value["startup_timeout"]),
+            "arena.standard_topics": _true(value["standard"]),
+        }],
+    )  # fmt: skip
+    nodes = []
+    if record:
+        bag = ["--out", os.path.join(out, "bag"), "--robots", value["robots"]]
+        nodes.append(Node(package="swarm_rl", executable="recorder", name="recorder",
+                          output="screen", parameters=parameters,
+                          arguments=[*bag, "--log-time", value["bag_time"]]))  # fmt: skip
+    nodes += _controllers(value, common, parameters)
+    nodes.append(arena)
+    finished = OnProcessExit(
+        target_action=arena,
+        on_exit=[EmitEvent(event=Shutdown(reason="the arena finished"))],
+    )
+    return [*nodes, RegisterEventHandler(finished)]
 
 
 def generate_launch_description() -> LaunchDescription:
