@@ -59,6 +59,40 @@ def test_diagnostics_carry_every_counter_of_the_status() -> None:
     assert msg.header.stamp.sec == 12 and msg.header.stamp.nanosec == 500_000_000
 
 
+def test_the_patched_bytes_are_the_same_messages_as_rclpy_builds() -> None:
+    # Compared as decoded messages and by length: CDR padding bytes are not
+    # defined (rclpy's serializer leaves whatever its buffer held there).
+    from builtin_interfaces.msg import Time
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import LaserScan
+    from tf2_msgs.msg import TFMessage
+
+    def same(data: bytes, reference, kind) -> bool:
+        expected = serialize_message(reference)  # float32 fields rounded as on the wire
+        return len(data) == len(expected) and deserialize_message(
+            data, kind
+        ) == deserialize_message(expected, kind)
+
+    config = load_world_config(None, "arena1")
+    robots = 12  # robot_10 and robot_11: longer frame ids, other padding
+    templates = standard.Templates(config, robots)
+    rng = np.random.default_rng(5)
+    for sec, ns in ((0, 0), (12, 300_000_000), (86_399, 999_999_999)):
+        time = Time(sec=sec, nanosec=ns)
+        poses = [tuple(rng.normal(size=4).tolist()) for _ in range(robots)]
+        for i in range(robots):
+            ranges = rng.uniform(0.03, 0.3, 8)
+            ranges[rng.integers(8)] = np.inf
+            scan = standard.scan_message(i, config, ranges, time)
+            assert same(templates.scan(i, ranges, sec, ns), scan, LaserScan)
+            twist = tuple(rng.normal(size=3).tolist())
+            odom = standard.odometry_message(i, poses[i], twist, time)
+            assert same(templates.odom(i, poses[i], twist, sec, ns), odom, Odometry)
+        tf = standard.tf_message(poses, [time] * robots)
+        assert same(templates.transforms(poses, sec, ns), tf, TFMessage)
+
+
 def test_the_vendored_tf2_msgs_has_ros_type_hash() -> None:
     import tf2_msgs
     from rosbags.typesys import Stores, get_typestore

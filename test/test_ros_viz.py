@@ -89,10 +89,8 @@ def test_they_name_only_topics_and_frames_the_run_has(ros_args) -> None:
     try:
         published = set(node.handshake.published)
         taken = {names.robot_topic(i, names.CMD_VEL) for i in range(robots)}  # realtime
-        standard = node.standard
-        frames = {FRAME, *(s.header.frame_id for s in standard.scans)}
-        frames |= {o.header.frame_id for o in standard.odoms}
-        frames |= {o.child_frame_id for o in standard.odoms}
+        frames = {FRAME, *(names.frame_id(i) for i in range(robots))}
+        frames |= {names.odom_frame(i) for i in range(robots)}
     finally:
         node.destroy_node()
     for config in (_rviz(), _layout()):

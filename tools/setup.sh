@@ -93,7 +93,7 @@ tf_hash=$(digest <(grep '^ros-' "$root/requirements.lock") "$root/tools/fix_rosi
     "$root"/vendor/tf2_msgs/msg/*.msg)
 if "$vpy" -c 'import tf2_msgs.msg' 2>/dev/null &&
    { [[ ! -f $stamps/tf2_msgs ]] || fresh tf2_msgs "$tf_hash"; }; then
-    say "interface package tf2_msgs there"   # the real one, or the stand-in up to date
+    say "interface package tf2_msgs up to date"   # the real one, or the stand-in built here
 else
     say "building interface package tf2_msgs (vendor/tf2_msgs: TFMessage)"
     build_interfaces tf2_msgs "$root/vendor/tf2_msgs"

@@ -21,13 +21,16 @@ Beside the lockstep topics (swarm_msgs), the arena publishes for robot i
 
 Every message is stamped with the simulated time of the tick it shows. A
 topic nobody subscribes to costs nothing: its message is not even built.
-No rclpy node here: `StandardTopics` gets the node to create its publishers.
+The per-tick messages go out as serialized bytes patched in place
+(`sim_world.ros.cdr`), built once from the reference messages below
+(`scan_message`, `odometry_message`, `tf_message`). No rclpy node here:
+`StandardTopics` gets the node to create its publishers.
 """
 
 from __future__ import annotations
 
-import array
 import math
+import struct
 from typing import Any
 
 import numpy as np
@@ -37,7 +40,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
 
-from sim_world.ros import topics
+from sim_world.ros import cdr, topics
 from sim_world.ros.conversions import SECTOR, stamp
 
 
@@ -136,17 +139,108 @@ def _text(value: Any) -> str:
     return str(value)
 
 
-def _floats(values: np.ndarray) -> array.array:
-    out = array.array("f")
-    out.frombytes(np.ascontiguousarray(values, dtype=np.float32).tobytes())
+def scan_message(robot: int, config: Any, ranges: Any, time: Any) -> LaserScan:
+    """Robot `robot`'s LaserScan: `ranges` (8, m from the centre), stamped `time` (a ROS Time)."""
+    low, high = scan_limits(config)
+    scan = LaserScan()
+    scan.header.frame_id, scan.header.stamp = topics.frame_id(robot), time
+    scan.angle_min, scan.angle_increment, scan.angle_max = 0.0, SECTOR, 7 * SECTOR
+    scan.scan_time, scan.range_min, scan.range_max = float(config.dt), low, high
+    scan.ranges = [float(r) for r in ranges]
+    return scan
+
+
+def odometry_message(robot: int, pose: tuple, twist: tuple, time: Any) -> Odometry:
+    """Robot `robot`'s Odometry: `pose` (x, y, qz, qw), `twist` (vx, vy, wz), stamped `time`."""
+    odom = Odometry()
+    odom.header.frame_id, odom.child_frame_id = topics.odom_frame(robot), topics.frame_id(robot)
+    odom.header.stamp = time
+    p = odom.pose.pose
+    p.position.x, p.position.y, p.orientation.z, p.orientation.w = pose
+    t = odom.twist.twist
+    t.linear.x, t.linear.y, t.angular.z = twist
+    return odom
+
+
+def tf_message(poses: list[tuple], times: list[Any]) -> TFMessage:
+    """``robot_<i>/odom`` -> ``robot_<i>/base_link`` for every robot: `poses[i]` (x, y, qz, qw)."""
+    out = TFMessage()
+    for i, ((x, y, qz, qw), time) in enumerate(zip(poses, times, strict=True)):
+        transform = _transform(topics.odom_frame(i), topics.frame_id(i))
+        transform.header.stamp = time
+        t = transform.transform
+        t.translation.x, t.translation.y, t.rotation.z, t.rotation.w = x, y, qz, qw
+        out.transforms.append(transform)
     return out
+
+
+def _time(sec: int, nanosec: int) -> Any:
+    from builtin_interfaces.msg import Time
+
+    return Time(sec=sec, nanosec=nanosec)
+
+
+class Templates:
+    """The serialized standard messages of `robots` robots, patched in place each tick."""
+
+    def __init__(self, config: Any, robots: int) -> None:
+        values, stamps = cdr.sentinels(), cdr.stamp_sentinels()
+
+        def take(n: int) -> list[float]:
+            return [next(values) for _ in range(n)]
+
+        self.scans, self.odoms = [], []
+        for i in range(robots):
+            ranges, (sec, ns) = take(8), next(stamps)
+            scan = scan_message(i, config, ranges, _time(sec, ns))
+            marks = {"stamp": cdr.STAMP.pack(sec, ns), "ranges": struct.pack("<8f", *ranges)}
+            self.scans.append(cdr.Template(scan, marks))
+            pose, twist, (sec, ns) = take(4), take(3), next(stamps)
+            odom = odometry_message(i, pose, twist, _time(sec, ns))
+            marks = {"stamp": cdr.STAMP.pack(sec, ns), "xy": cdr.PAIR.pack(*pose[:2]),
+                     "zw": cdr.PAIR.pack(*pose[2:]), "vxy": cdr.PAIR.pack(*twist[:2]),
+                     "wz": cdr.ONE.pack(twist[2])}  # fmt: skip
+            self.odoms.append(cdr.Template(odom, marks))
+        poses = [take(4) for _ in range(robots)]
+        times = [next(stamps) for _ in range(robots)]
+        marks = {}
+        for i, (pose, (sec, ns)) in enumerate(zip(poses, times, strict=True)):
+            marks |= {f"stamp{i}": cdr.STAMP.pack(sec, ns), f"xy{i}": cdr.PAIR.pack(*pose[:2]),
+                      f"zw{i}": cdr.PAIR.pack(*pose[2:])}  # fmt: skip
+        self.tf = cdr.Template(tf_message(poses, [_time(*t) for t in times]), marks)
+
+    def scan(self, robot: int, ranges: np.ndarray, sec: int, ns: int) -> bytes:
+        """Robot `robot`'s LaserScan bytes: `ranges` (8,) m from the centre, at (sec, ns)."""
+        template = self.scans[robot]
+        template.set(cdr.STAMP, "stamp", sec, ns)
+        template.put("ranges", np.ascontiguousarray(ranges, dtype="<f4").tobytes())
+        return template.data()
+
+    def odom(self, robot: int, pose: tuple, twist: tuple, sec: int, ns: int) -> bytes:
+        """Robot `robot`'s Odometry bytes: `pose` (x, y, qz, qw), `twist` (vx, vy, wz)."""
+        template = self.odoms[robot]
+        template.set(cdr.STAMP, "stamp", sec, ns)
+        template.set(cdr.PAIR, "xy", pose[0], pose[1])
+        template.set(cdr.PAIR, "zw", pose[2], pose[3])
+        template.set(cdr.PAIR, "vxy", twist[0], twist[1])
+        template.set(cdr.ONE, "wz", twist[2])
+        return template.data()
+
+    def transforms(self, poses: list[tuple], sec: int, ns: int) -> bytes:
+        """The /tf bytes: every robot's `poses[i]` (x, y, qz, qw) at (sec, ns)."""
+        template = self.tf
+        for i, (x, y, qz, qw) in enumerate(poses):
+            template.set(cdr.STAMP, f"stamp{i}", sec, ns)
+            template.set(cdr.PAIR, f"xy{i}", x, y)
+            template.set(cdr.PAIR, f"zw{i}", qz, qw)
+        return template.data()
 
 
 class StandardTopics:
     """The standard publishers of arena node `node` for `robots` robots of world `config`.
 
-    Messages are built once and refilled in place; `publish` sends those of
-    one observation, `publish_diagnostics` the counters.
+    The messages go out as CDR bytes patched in place (`Templates`);
+    `publish` sends those of one observation, `publish_diagnostics` the counters.
     """
 
     def __init__(self, node: Any, config: Any, robots: int) -> None:
@@ -165,21 +259,7 @@ class StandardTopics:
             DiagnosticArray, topics.DIAGNOSTICS, topics.STANDARD
         )
         self.static_pub.publish(static_transforms(robots))
-        low, high = scan_limits(config)
-        self.scans = []
-        for i in range(robots):
-            scan = LaserScan()
-            scan.header.frame_id = topics.frame_id(i)
-            scan.angle_min, scan.angle_increment, scan.angle_max = 0.0, SECTOR, 7 * SECTOR
-            scan.scan_time, scan.range_min, scan.range_max = float(self.dt), low, high
-            self.scans.append(scan)
-        self.odoms = []
-        for i in range(robots):
-            odom = Odometry()
-            odom.header.frame_id, odom.child_frame_id = topics.odom_frame(i), topics.frame_id(i)
-            self.odoms.append(odom)
-        frames = [(topics.odom_frame(i), topics.frame_id(i)) for i in range(robots)]
-        self.tf = TFMessage(transforms=[_transform(parent, child) for parent, child in frames])
+        self.templates = Templates(config, robots)
         self.previous: np.ndarray | None = None  # the pose of the previous tick
 
     def names(self) -> list[str]:
@@ -196,6 +276,7 @@ class StandardTopics:
     def publish(self, observation: Any) -> None:
         """Publish scans, odometry and /tf of `observation` (the world's, all rows)."""
         now = stamp(float(observation.time))
+        sec, ns = now.sec, now.nanosec
         pose = np.asarray(observation.pose, dtype=float)
         first = self.previous is None or int(observation.tick) == 0
         velocity = np.zeros_like(pose) if first else body_velocity(self.previous, pose, self.dt)
@@ -204,33 +285,17 @@ class StandardTopics:
         if scanned:
             ranges = scan_ranges(observation.ranges[scanned], self.config)
             for row, i in enumerate(scanned):
-                scan = self.scans[i]
-                scan.header.stamp = now
-                scan.ranges = _floats(ranges[row])
-                self.scan_pubs[i].publish(scan)
+                self.scan_pubs[i].publish(self.templates.scan(i, ranges[row], sec, ns))
         wanted = [i for i, pub in enumerate(self.odom_pubs) if pub.get_subscription_count()]
         tf = self.tf_pub.get_subscription_count() > 0
-        for i in range(self.robots) if tf else wanted:
-            x, y, theta = pose[i].tolist()
-            qz, qw = quaternion_z(theta)
-            transform = self.tf.transforms[i]
-            transform.header.stamp = now
-            t = transform.transform
-            t.translation.x, t.translation.y = x, y
-            t.rotation.z, t.rotation.w = qz, qw
+        if not (wanted or tf):
+            return
+        poses = [(x, y, *quaternion_z(theta)) for x, y, theta in pose.tolist()]
         for i in wanted:
-            odom = self.odoms[i]
-            odom.header.stamp = now
-            p = odom.pose.pose
-            t = self.tf.transforms[i].transform
-            p.position.x, p.position.y = t.translation.x, t.translation.y
-            p.orientation.z, p.orientation.w = t.rotation.z, t.rotation.w
-            vx, vy, w = velocity[i].tolist()
-            odom.twist.twist.linear.x, odom.twist.twist.linear.y = vx, vy
-            odom.twist.twist.angular.z = w
-            self.odom_pubs[i].publish(odom)
+            twist = tuple(velocity[i].tolist())
+            self.odom_pubs[i].publish(self.templates.odom(i, poses[i], twist, sec, ns))
         if tf:
-            self.tf_pub.publish(self.tf)
+            self.tf_pub.publish(self.templates.transforms(poses, sec, ns))
 
     def publish_diagnostics(self, status: dict[str, Any], time: float) -> None:
         """Publish `status` (the arena's counters) on /diagnostics, if anyone listens."""
