@@ -8,8 +8,10 @@ layout where the arena's own work matters most) with the standard topics on
 alternating, and prints the arena's ticks per wall second of each (best of
 ``--repeat``) and the ratio. With ``--record`` the recorder runs too, so
 every standard message is also built, sent and written into the bag (without
-it, nobody subscribes and the arena builds none of them). Re-runs itself in
-a private network namespace when not in one.
+it, nobody subscribes and the arena builds none of them). First, the
+arena's own cost: the CPU time of `StandardTopics.publish` per tick with
+every standard topic subscribed (by raw readers in the same process), N
+robots. Re-runs itself in a private network namespace when not in one.
 """
 
 from __future__ import annotations
@@ -19,7 +21,10 @@ import json
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
@@ -43,6 +48,51 @@ def run(robots: int, duration: float, standard: bool, record: bool, out: Path) -
     return summary["ticks"] / summary["wall_seconds"]
 
 
+def arena_cost(robots: int, ticks: int = 300) -> float:
+    """CPU us per tick of `StandardTopics.publish` for `robots` robots, everything subscribed."""
+    import rclpy
+    from nav_msgs.msg import Odometry
+    from rclpy.node import Node
+    from sensor_msgs.msg import LaserScan
+    from tf2_msgs.msg import TFMessage
+
+    from sim_world import World, load_world_config
+    from sim_world.ros import topics
+    from sim_world.ros.standard import StandardTopics
+    from sim_world.types import Command
+
+    rclpy.init()
+    try:
+        config = load_world_config(None, "arena1")
+        world = World(config, robots)
+        observation, _ = world.reset(seed=1)
+        arena, reader = Node("bench_arena"), Node("bench_reader")
+        standard = StandardTopics(arena, config, robots)
+        for i in range(robots):
+            for kind, name in ((LaserScan, topics.SCAN), (Odometry, topics.ODOM)):
+                reader.create_subscription(kind, topics.robot_topic(i, name), len,
+                                           topics.STANDARD, raw=True)  # fmt: skip
+        reader.create_subscription(TFMessage, topics.TF, len, topics.STANDARD, raw=True)
+        pubs = [*standard.scan_pubs, *standard.odom_pubs, standard.tf_pub]
+        deadline = time.monotonic() + 20
+        while not all(pub.get_subscription_count() for pub in pubs):
+            if time.monotonic() > deadline:
+                raise RuntimeError("the readers did not match")
+            time.sleep(0.05)  # discovery, in another thread of this process
+        zero = Command(*(np.zeros(robots) for _ in range(2)), np.zeros(robots, dtype=np.uint8))
+        cpu = 0.0
+        for _ in range(ticks):
+            start = time.process_time()
+            standard.publish(observation)
+            cpu += time.process_time() - start
+            observation, _ = world.step(zero)
+        arena.destroy_node()
+        reader.destroy_node()
+        return cpu / ticks * 1e6
+    finally:
+        rclpy.shutdown()
+
+
 def main() -> None:
     """Run every N both ways and print the table."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -57,6 +107,13 @@ def main() -> None:
         raise SystemExit(subprocess.call(isolated))
     print(describe())
     print("$", " ".join(["python", *sys.argv]))
+    for robots in options.robots:
+        cost = arena_cost(robots)
+        print(
+            f"N={robots:3d}: the arena's StandardTopics.publish {cost:6.0f} us CPU per tick "
+            f"({cost / robots:5.1f} us per robot), everything subscribed",
+            flush=True,
+        )
     with tempfile.TemporaryDirectory() as tmp:
         for robots in options.robots:
             rates: dict[bool, list[float]] = {True: [], False: []}
