@@ -126,28 +126,28 @@ def test_an_outside_client_with_standard_types_only_drives_robot_0(tmp_path: Pat
         outside.stop_all(10.0)
         group.stop_all(10.0)
     out = json.loads((tmp_path / "client.log").read_text().strip().splitlines()[-1])
-    assert out["modules"] == []  # it knew the standard types only
+    assert out["modules"] == [], out  # it knew the standard types only
     x0, y0, th0 = out["start"]
     _, _, th1 = out["turned"]
     turned = (th1 - th0) % (2 * math.pi)
     assert 0.8 * 1.5 * 0.5 < turned < 0.8 * 1.5 * 1.5, out  # turned left, about as asked
-    assert out["turn_rate"] == pytest.approx(0.8, abs=0.05)
-    assert out["speed"] == pytest.approx(0.1, abs=0.02)
+    assert out["turn_rate"] == pytest.approx(0.8, abs=0.05), out
+    assert out["speed"] == pytest.approx(0.1, abs=0.02), out
     xa, ya, tha = out["after_turn"]
     xd, yd, _ = out["driven"]
     heading = math.atan2(yd - ya, xd - xa)
-    assert math.hypot(xd - xa, yd - ya) > 0.05  # it drove forward, along its heading
-    assert abs((heading - tha + math.pi) % (2 * math.pi) - math.pi) < 0.2
-    assert out["scan"]["frame"] == "robot_0/base_link" and out["scan"]["n"] == 8
-    assert out["scan"]["angle_increment"] == pytest.approx(math.pi / 4)
+    assert math.hypot(xd - xa, yd - ya) > 0.05, out  # it drove forward, along its heading
+    assert abs((heading - tha + math.pi) % (2 * math.pi) - math.pi) < 0.2, out
+    assert out["scan"]["frame"] == "robot_0/base_link" and out["scan"]["n"] == 8, out
+    assert out["scan"]["angle_increment"] == pytest.approx(math.pi / 4), out
     finite = [r for r in out["scan"]["ranges"] if math.isfinite(r)]
-    assert all(out["scan"]["min"] <= r <= out["scan"]["max"] for r in finite)
-    assert out["odom_frames"] == ["robot_0/odom", "robot_0/base_link"]
+    assert all(out["scan"]["min"] <= r <= out["scan"]["max"] for r in finite), out
+    assert out["odom_frames"] == ["robot_0/odom", "robot_0/base_link"], out
     assert out["tf"] == [["robot_0/odom", "robot_0/base_link"], ["robot_1/odom",
                                                                  "robot_1/base_link"]]  # fmt: skip
-    assert out["static"] == [["arena", "robot_0/odom"], ["arena", "robot_1/odom"]]
-    assert out["diagnostics"] and int(out["diagnostics"][-1]["ticks"]) > 30
-    assert x0 != xd or y0 != yd
+    assert out["static"] == [["arena", "robot_0/odom"], ["arena", "robot_1/odom"]], out
+    assert out["diagnostics"] and int(out["diagnostics"][-1]["ticks"]) > 30, out
+    assert x0 != xd or y0 != yd, out
 
 
 def _standard_only_env() -> dict[str, str]:
