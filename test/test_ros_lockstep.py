@@ -207,3 +207,28 @@ def test_answers_queued_while_the_arena_was_held_up_are_no_timeout() -> None:
     linear, _, _ = c.take(time.monotonic())
     np.testing.assert_allclose(linear, [0.05, 0.1, 0.15])
     assert c.counts == {} and c.absent() == []
+
+
+def test_a_cmd_vel_twist_drives_a_realtime_robot_while_fresh_then_the_controller_again() -> None:
+    c = _collector(robots=2, realtime=True)
+    c.begin(0, now=0.0)
+    c.offer(0, _msg(0, 0, linear=0.05), 0.0)
+    c.offer_twist(0, 0.2, 1.5, now=0.1)  # teleop: takes precedence, LED stays the controller's
+    c.offer_twist(1, 9.0, 0.0, now=0.1)  # no controller: clamped, counted, used
+    linear, angular, led = c.take(0.2)
+    np.testing.assert_array_equal(linear, [0.2, 0.25])
+    assert angular[0] == 1.5 and led.tolist() == [1, 0]
+    assert c.counts[(1, conv.CLAMP_LINEAR)] == 1
+    c.offer(0, _msg(0, 0, linear=0.05), 2.1)
+    linear, _, _ = c.take(2.2)  # the twists are older than the timeout: the controller drives
+    np.testing.assert_array_equal(linear, [0.05, 0.0])
+    c.offer_twist(0, math.nan, 0.0, now=2.3)
+    assert c.counts[(0, conv.DROP_NOT_FINITE)] == 1 and c.take(2.4)[0][0] == 0.05
+
+
+def test_a_cmd_vel_twist_is_ignored_in_lockstep() -> None:
+    c = _collector(robots=1)
+    c.begin(0, now=0.0)
+    c.offer_twist(0, 0.2, 0.0, now=0.0)
+    c.offer(0, _msg(0, 0, linear=0.05), 0.0)
+    assert c.take(0.1)[0][0] == 0.05
