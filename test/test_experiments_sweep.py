@@ -133,6 +133,29 @@ def test_killed_sweep_resumes(tiny: Path, reference: Path, tmp_path: Path, sourc
     assert results(out) == results(reference)
 
 
+def test_a_killed_sweep_leaves_no_worker_processes(tiny: Path, tmp_path: Path, source_env) -> None:
+    # SIGKILL to the sweep alone (not its process group, as a scheduler or an
+    # OOM killer would): its pool workers and queue manager must stop too.
+    from proctree import alive, descendants
+
+    command = [sys.executable, "-m", "swarm_rl.experiments", "run", str(tiny)]
+    command += ["--out", str(tmp_path / "out"), "--workers", "2", "--no-progress"]
+    process = subprocess.Popen(command, env=source_env)
+    try:
+        deadline = time.monotonic() + 60.0
+        while len(children := descendants(process.pid)) < 3:  # manager + 2 workers
+            assert process.poll() is None, "the sweep ended before it could be killed"
+            assert time.monotonic() < deadline, f"no pool within 60 s: {children}"
+            time.sleep(0.05)
+    finally:
+        process.kill()
+        process.wait()
+    deadline = time.monotonic() + 20.0
+    while alive(children):  # they get SIGTERM from the kernel at once
+        assert time.monotonic() < deadline, f"workers left running: {alive(children)}"
+        time.sleep(0.1)
+
+
 def test_batched_and_alone_give_the_same_run(tiny: Path) -> None:
     runs = [run for run in expand(load_experiment(tiny)) if run.robots == 8]
     learners = [run for run in runs if run.learns]  # modular with delta and omega, 2 seeds

@@ -9,11 +9,15 @@ results store: it appends each task's rows as soon as the task finishes.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import queue
+import signal
 import threading
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing.managers import SyncManager
 
+from sim_world.ros import lifeline
 from swarm_rl.experiments.sweep import Task
 
 __all__ = ["Progress", "run_dask", "run_local"]
@@ -34,14 +38,20 @@ def run_local(
         return
     # Workers send robot-step counts through a queue; a thread in this process
     # forwards them to the progress bar, so long tasks still move the bar.
+    # Every process started here stops when this one dies, even by SIGKILL
+    # (a parent-death signal): a killed sweep leaves no workers computing on.
     context = multiprocessing.get_context("spawn")
-    manager = context.Manager()
+    manager = SyncManager(ctx=context)
+    manager.start(_die_with_parent, (os.getpid(),))
     steps = manager.Queue() if progress is not None else None
     stop = threading.Event()
     forwarder = threading.Thread(target=_forward, args=(steps, progress, stop), daemon=True)
     if steps is not None:
         forwarder.start()
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    pool = ProcessPoolExecutor(
+        max_workers=workers, mp_context=context, initializer=_die_with_parent,
+        initargs=(os.getpid(),),
+    )  # fmt: skip
     try:
         futures = {pool.submit(_call, work, task, steps): task for task in tasks}
         for future in as_completed(futures):
@@ -52,6 +62,12 @@ def run_local(
         if steps is not None:
             forwarder.join()
         manager.shutdown()
+
+
+def _die_with_parent(parent: int) -> None:
+    """In a worker: SIGTERM when process `parent` (the sweep) dies."""
+    os.environ[lifeline.PARENT] = str(parent)
+    lifeline.follow_parent(signal.SIGTERM)
 
 
 def _call(work: Work, task: Task, steps: queue.Queue | None) -> list[dict]:
