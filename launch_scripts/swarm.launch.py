@@ -36,6 +36,7 @@ ARGUMENTS = {  # name: (default, description); the launcher's options and defaul
     "robots": ("16", "number of robots"),
     "method": ("modular", "collision-avoidance method (robot.method.name)"),
     "reward": ("", "reward: delta, omega or ei ('' = robot.yaml's)"),
+    "arithmetic": ("", "modular learner: float or fixed ('' = robot.yaml's)"),
     "arena": ("arena1", "arena name in world.yaml"),
     "seed": ("0", "root seed"),
     "duration": ("180", "simulated seconds"),
@@ -68,8 +69,8 @@ def _controllers(value: dict, common: list, parameters: list) -> list:
     robots = int(value["robots"])
     per = robots if _true(value["hosted"]) else int(value["per_process"])
     args = [*common, "--method", value["method"], "--learning", value["learning"]]
-    for flag, name in (("--reward", "reward"), ("--policy-in", "policy_in"),
-                       ("--policy-out", "policy_out")):  # fmt: skip
+    for flag, name in (("--reward", "reward"), ("--arithmetic", "arithmetic"),
+                       ("--policy-in", "policy_in"), ("--policy-out", "policy_out")):  # fmt: skip
         if value[name]:
             args += [flag, value[name]]
     nodes = []

@@ -175,7 +175,13 @@ def _split(argv: list[str]) -> tuple[str, list[str], dict[str, str]]:
     "options",
     [
         {},
-        {"hosted": True, "mode": "realtime", "learning": "off", "reward": "omega"},
+        {
+            "hosted": True,
+            "mode": "realtime",
+            "learning": "off",
+            "reward": "omega",
+            "arithmetic": "fixed",
+        },
         {"per_process": 2, "robots": 5, "no_record": True, "no_standard": True},
         {"bag_time": "receive", "policy_out": "p_{robot}.npz", "startup_timeout": 30.0},
     ],
