@@ -38,7 +38,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from machine_info import describe
 
 from sim_world import WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 

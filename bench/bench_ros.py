@@ -89,7 +89,7 @@ def core_alone(robots: int, ticks: int = 600) -> float:
     """
     from launch_scripts.inprocess import as_messages
     from sim_world import World, load_world_config
-    from sim_world.types import Command
+    from swarm_contracts.types import Command
     from swarm_rl.config import load_robot_config
     from swarm_rl.robot import ArenaGeometry, RobotBatch
 

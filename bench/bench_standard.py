@@ -57,9 +57,9 @@ def arena_cost(robots: int, ticks: int = 300) -> float:
     from tf2_msgs.msg import TFMessage
 
     from sim_world import World, load_world_config
-    from sim_world.ros import topics
     from sim_world.ros.standard import StandardTopics
-    from sim_world.types import Command
+    from swarm_contracts.ros import topics
+    from swarm_contracts.types import Command
 
     rclpy.init()
     try:

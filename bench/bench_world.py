@@ -30,10 +30,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout
 from machine_info import describe
 
 from sim_world import Command, WorldBatch, load_world_config
-from sim_world.configio import with_overrides
 from sim_world.physics import Arena
 from sim_world.placement import start_poses
-from sim_world.seeding import world_rng
+from swarm_contracts.configio import with_overrides
+from swarm_contracts.seeding import world_rng
 
 TARGETS = {(1, 36): 150_000, (20, 36): 350_000}  # robot-steps/s on the 2-core machine
 READINGS = [

@@ -16,7 +16,7 @@ from an earlier run).
 bench/digest_golden.txt holds the digests at the issue-11 defaults for --ticks
 2000; its *-previous-* cases run the defaults before issue 11. Every case
 was regenerated when the simulation's exp, log, sin, cos and atan2 moved
-from numpy and the C library to sim_world.fmath (issue 15): since then no
+from numpy and the C library to swarm_contracts.fmath (issue 15): since then no
 digest depends on the CPU. Checked identical on an Intel Xeon with AVX-512
 under NPY_DISABLE_CPU_FEATURES unset, "X86_V4" and "X86_V3 X86_V4", and
 with NUMBA_CPU_NAME=generic (test/test_cpu_independence.py runs all four in
@@ -38,7 +38,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout first
 
 from sim_world import Command, WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 

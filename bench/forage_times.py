@@ -17,7 +17,7 @@ import numpy as np
 from machine_info import describe
 
 from sim_world import WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 

@@ -23,8 +23,8 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout first
 
 from sim_world import Command, WorldBatch, load_world_config
-from sim_world.configio import with_overrides
 from sim_world.kernels import hold_back
+from swarm_contracts.configio import with_overrides
 
 
 class _NoWallHoldBack(WorldBatch):

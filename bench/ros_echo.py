@@ -23,8 +23,8 @@ from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from swarm_msgs.msg import RobotCommand, RobotObservation, WorldEvents
 
-from sim_world.ros import runtime, topics
-from sim_world.ros.conversions import stamp
+from swarm_contracts.ros import runtime, topics
+from swarm_contracts.ros.stamps import stamp
 from swarm_rl.ros.controller import parse_ids
 
 

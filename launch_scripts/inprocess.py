@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from sim_world import World, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl.config import load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 

@@ -12,7 +12,7 @@ bag's summary.
 
 SIGINT, SIGTERM or SIGHUP to the launcher stop the run the same way (and it
 still writes the summary); a second one kills every process. The processes
-it started stop by themselves when it dies (`sim_world.ros.lifeline`).
+it started stop by themselves when it dies (`swarm_contracts.ros.lifeline`).
 
 Written to ``--out``: ``bag/`` (rosbag2, MCAP), ``arena_summary.json`` (the
 arena's counters), ``summary.json`` (the bag's summary) and ``logs/`` (one
@@ -39,9 +39,9 @@ from pathlib import Path
 from types import FrameType
 
 from sim_world.config import load_world_config
-from sim_world.configio import ConfigError
 from sim_world.placement import PlacementError, check_fits
-from sim_world.ros import lifeline
+from swarm_contracts.configio import ConfigError
+from swarm_contracts.ros import lifeline
 from swarm_rl.ros import processes
 
 GRACE = 10.0  # wall seconds a node gets to stop after SIGINT

@@ -19,8 +19,8 @@ from sim_world.config import (
     default_config_path,
     load_world_config,
 )
-from sim_world.configio import ConfigError
-from sim_world.types import (
+from swarm_contracts.configio import ConfigError
+from swarm_contracts.types import (
     KIND_NONE,
     KIND_ROBOT,
     KIND_WALL,

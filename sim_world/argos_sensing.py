@@ -38,8 +38,8 @@ import math
 import numpy as np
 from numba import njit
 
-from sim_world import fmath
 from sim_world.kernels import add_contact
+from swarm_contracts import fmath
 
 __all__ = ["BODY_HEIGHT", "CAMERA_HEIGHT", "LED_HEIGHT", "LED_RING", "T_TOP", "sense_argos"]
 
@@ -52,7 +52,7 @@ T_TOP = (CAMERA_HEIGHT - BODY_HEIGHT) / (CAMERA_HEIGHT - LED_HEIGHT)
 """Fraction of the camera-to-LED segment above the top of any body."""
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
-_TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (sim_world.fmath)
+_TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (swarm_contracts.fmath)
 _NEAREST_FIRST = np.array([0, 1, -1, 2, -2, 3, -3, 4])
 _AXES = np.stack(fmath.sincos(np.arange(8) * (math.pi / 4))[::-1], axis=1)  # (cos, sin)
 
@@ -225,7 +225,7 @@ def _near(xy, first, robots, a, reach2, near, near_d2, touch2, rows, normals, co
 def sense_argos(
     xy,  # (B, 2) centres, m
     theta,  # (B,) headings in (-pi, pi], rad
-    cos_t,  # (B,) cos(theta) (sim_world.fmath: the same bits on every CPU)
+    cos_t,  # (B,) cos(theta) (swarm_contracts.fmath: the same bits on every CPU)
     sin_t,  # (B,) sin(theta)
     led,  # (B,) uint8
     robots,  # robots per world

@@ -17,7 +17,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field
 
-from sim_world.configio import Config, ConfigError, from_mapping, load, packaged_config
+from swarm_contracts.configio import Config, ConfigError, from_mapping, load, packaged_config
 
 __all__ = [
     "SECTORS",

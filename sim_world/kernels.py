@@ -21,7 +21,7 @@ import numpy as np
 from numba import njit, types
 from numba.extending import intrinsic
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 __all__ = [
     "deliveries",
@@ -38,7 +38,7 @@ sincos = njit(cache=True)(fmath.sincos)
 
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
-_TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (sim_world.fmath)
+_TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (swarm_contracts.fmath)
 _INF_BITS = np.int64(np.array(np.inf).view(np.int64).item())
 
 

@@ -19,10 +19,10 @@ from pathlib import Path
 import numpy as np
 
 from sim_world.config import WorldConfig, load_world_config
-from sim_world.configio import ConfigError
 from sim_world.placement import PlacementError
-from sim_world.types import KIND_ROBOT, Command, Observation
 from sim_world.world import World
+from swarm_contracts.configio import ConfigError
+from swarm_contracts.types import KIND_ROBOT, Command, Observation
 
 __all__ = ["draw", "main"]
 

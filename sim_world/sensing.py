@@ -41,11 +41,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim_world import fmath
 from sim_world.argos_sensing import sense_argos
 from sim_world.config import SECTORS
 from sim_world.kernels import sense_batch, sincos
-from sim_world.types import KIND_NONE, KIND_ROBOT, KIND_WALL
+from swarm_contracts import fmath
+from swarm_contracts.types import KIND_NONE, KIND_ROBOT, KIND_WALL
 
 __all__ = ["Contacts", "Sensed", "SensorModel", "wrap_angle"]
 
@@ -74,7 +74,7 @@ class Contacts:
 
 @dataclass(frozen=True)
 class Sensed:
-    """Sensor readings for B robots (see `sim_world.types.Observation`)."""
+    """Sensor readings for B robots (see `swarm_contracts.types.Observation`)."""
 
     ranges: np.ndarray
     """(B, 8) m from the body surface, inf where nothing is in range."""

@@ -39,9 +39,9 @@ from sim_world.config import WorldConfig
 from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach, sincos
 from sim_world.physics import SPARE_ROWS, Arena
 from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
-from sim_world.seeding import world_rng
 from sim_world.sensing import SensorModel, wrap_angle
-from sim_world.types import Command, Event, Events, Observation
+from swarm_contracts.seeding import world_rng
+from swarm_contracts.types import Command, Event, Events, Observation
 
 __all__ = ["World", "WorldBatch"]
 
@@ -273,7 +273,7 @@ class WorldBatch:
     def _drive(self, linear: np.ndarray, angular: np.ndarray) -> None:
         heading = self._theta + angular * (0.5 * self.config.dt)
         velocity = np.empty((self.rows, 2))
-        sin, cos = sincos(heading)  # sim_world.fmath's, compiled: the same bits on every CPU
+        sin, cos = sincos(heading)  # swarm_contracts.fmath's, compiled: the same bits on every CPU
         np.multiply(linear, cos, out=velocity[:, 0])
         np.multiply(linear, sin, out=velocity[:, 1])
         velocity = self._hold_back(velocity)

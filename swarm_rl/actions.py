@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 from .states import KIND_ROBOT, SENSORS, STEP
 
@@ -28,7 +28,7 @@ ALGORITHMS = ("repel", "dynamic_window", "aggression")
 REPEL, DYNAMIC_WINDOW, AGGRESSION = 0, 1, 2
 
 _BEARINGS = np.arange(SENSORS) * STEP
-_SIN, _COS = fmath.sincos(_BEARINGS)  # the same bits on every CPU (sim_world.fmath)
+_SIN, _COS = fmath.sincos(_BEARINGS)  # the same bits on every CPU (swarm_contracts.fmath)
 # sensors by angular distance from straight ahead; ties go counter-clockwise first
 _DW_ORDER = np.array([0, 1, 7, 2, 6, 3, 5, 4])
 _DW_RANK = np.argsort(_DW_ORDER)

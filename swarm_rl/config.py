@@ -1,7 +1,7 @@
 """The robot's settings: foraging, avoidance, method, reward and learner parameters.
 
 One `RobotConfig` tree, loaded from ``config/robot.yaml`` with
-`sim_world.configio.load`; every reading of the paper that this project had to
+`swarm_contracts.configio.load`; every reading of the paper that this project had to
 decide is a key here (see docs/model.md, "## Robot"). Angles are in degrees
 only in keys ending in ``_deg``; everything else is SI.
 """
@@ -14,7 +14,7 @@ from typing import Any, Literal
 from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 from pydantic_core import InitErrorDetails
 
-from sim_world.configio import Config, load, packaged_config
+from swarm_contracts.configio import Config, load, packaged_config
 
 from . import registry
 

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 
 from . import memory, registry
 from .config import RobotConfig

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 DIRECTIONS = 8
 ANGLES_DEG = np.arange(DIRECTIONS) * 45.0

@@ -28,7 +28,7 @@ from .learners.common import offsets_from_uniform
 from .states import FULL_STATES, SENSORS, STATES_PER_SENSOR
 
 if TYPE_CHECKING:
-    from sim_world.configio import Config
+    from swarm_contracts.configio import Config
 
     from .config import RobotConfig
 

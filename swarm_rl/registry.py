@@ -29,7 +29,7 @@ import importlib.metadata
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from sim_world.configio import Config
+    from swarm_contracts.configio import Config
 
     from .methods import Method
 
@@ -109,7 +109,7 @@ def _load() -> None:
 
 
 def _check(cls: type) -> None:
-    from sim_world.configio import Config
+    from swarm_contracts.configio import Config
 
     from .methods import Method
 

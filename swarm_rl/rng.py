@@ -1,7 +1,7 @@
 """Per-robot random draws, batched, each row depending only on its own robot's stream.
 
 Robot i of a world with root seed s draws from ``robot_stream(s, i)``
-(`sim_world.seeding`). Its draws come in blocks: block j is a fixed-size
+(`swarm_contracts.seeding`). Its draws come in blocks: block j is a fixed-size
 array of uniforms from the generator seeded by the stream's j-th child
 (``SeedSequence(s, spawn_key=(1, i, j))``), and every control tick consumes
 exactly one row of ``PER_TICK`` uniforms, used or not. A robot's draws
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_world.seeding import robot_stream
+from swarm_contracts.seeding import robot_stream
 
 PER_TICK = 6
 """Uniforms per robot per tick: 0-1 foraging (wander, wall turns), 2-5 the method."""

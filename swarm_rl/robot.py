@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim_world import fmath
-from sim_world.types import Command
+from swarm_contracts import fmath
+from swarm_contracts.types import Command
 
 from . import persistence
 from .config import RobotConfig
@@ -97,7 +97,7 @@ class RobotBatch:
         geometry: the arena's side and bases.
         seeds: (B,) root seed of each row's world.
         robot_ids: (B,) each row's robot index in its world (its stream is
-            ``sim_world.seeding.robot_stream(seed, id)``).
+            ``swarm_contracts.seeding.robot_stream(seed, id)``).
         learning: learning phase (True) or frozen greedy evaluation (False).
     """
 

@@ -1,6 +1,6 @@
 """Hand-made observations for tests and examples (no world needed).
 
-`FakeObservation` has the attributes of `sim_world.types.Observation`; use
+`FakeObservation` has the attributes of `swarm_contracts.types.Observation`; use
 `clear_observation` for a batch with nothing sensed, `sense` to put a robot
 or a wall in a sensor, `scripted_observation` for a seeded sequence with
 frequent collisions and `select_rows` for some robots of a batch.
@@ -17,7 +17,7 @@ from .states import KIND_ROBOT, KIND_WALL, SENSORS
 
 @dataclass
 class FakeObservation:
-    """An Observation-like record (see `sim_world.types.Observation` for the fields)."""
+    """An Observation-like record (see `swarm_contracts.types.Observation` for the fields)."""
 
     tick: int
     time: float

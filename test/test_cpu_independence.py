@@ -1,7 +1,7 @@
-"""The same bits on every CPU (issue 15): sim_world.fmath and the golden digests.
+"""The same bits on every CPU (issue 15): swarm_contracts.fmath and the golden digests.
 
 numpy's exp, log, sin, cos and arctan2 (and BLAS products) take other code
-paths on other CPU feature levels. The simulation uses sim_world.fmath
+paths on other CPU feature levels. The simulation uses swarm_contracts.fmath
 instead; these tests check its accuracy, pin its bits, keep the dispatched
 functions out of the simulation's modules, and (slow) run the golden digests
 under numpy's dispatch settings and numba's baseline CPU.
@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -101,6 +101,7 @@ def test_compiled_sincos_has_the_same_bits() -> None:
 
 # modules whose arithmetic decides a run (not plots, markers or reports)
 _SIMULATION = [
+    *sorted((ROOT / "swarm_contracts").glob("*.py")),
     *sorted((ROOT / "sim_world").glob("*.py")),
     *sorted((ROOT / "swarm_rl").glob("*.py")),
     *sorted((ROOT / "swarm_rl" / "learners").glob("*.py")),
@@ -130,7 +131,9 @@ def test_no_dispatched_math_in_the_simulation() -> None:
                 and not code.lstrip().startswith(("-", "*"))
             ):
                 offenders.append(f"{path.relative_to(ROOT)}:{number}: {line.strip()}")
-    assert not offenders, "use sim_world.fmath (CPU-independent) instead:\n" + "\n".join(offenders)
+    assert not offenders, "use swarm_contracts.fmath (CPU-independent) instead:\n" + "\n".join(
+        offenders
+    )
 
 
 _SETTINGS = [

@@ -13,9 +13,9 @@ import pytest
 import yaml
 
 from sim_world.config import load_world_config
-from sim_world.configio import from_mapping
-from sim_world.types import Command
 from sim_world.world import WorldBatch
+from swarm_contracts.configio import from_mapping
+from swarm_contracts.types import Command
 from swarm_rl.experiments.protocol import robot_config, run_task
 from swarm_rl.experiments.schema import Experiment
 from swarm_rl.experiments.store import FRESH_COLUMNS

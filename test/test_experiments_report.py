@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from sim_world.configio import ConfigError, with_overrides
+from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_rl.experiments.analysis import index_rows
 from swarm_rl.experiments.claims import check_claims
 from swarm_rl.experiments.plots import plot_all

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from sim_world.configio import ConfigError, with_overrides
+from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_rl.experiments.schema import load_experiment
 from swarm_rl.experiments.sweep import expand, lines_of, make_tasks
 

@@ -91,7 +91,7 @@ def test_new_columns_round_trip_and_old_stores_read_as_null(tmp_path: Path) -> N
 
 
 def test_resuming_onto_another_code_version_is_refused(tmp_path: Path) -> None:
-    from sim_world.configio import from_mapping
+    from swarm_contracts.configio import from_mapping
     from swarm_rl.experiments.cli import main
     from swarm_rl.experiments.provenance import MixedVersionsError, code_version
     from swarm_rl.experiments.runner import run_sweep

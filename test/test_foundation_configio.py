@@ -9,7 +9,7 @@ from typing import Annotated, Literal
 import pytest
 from pydantic import Field
 
-from sim_world.configio import (
+from swarm_contracts.configio import (
     Config,
     ConfigError,
     add_arguments,
@@ -128,7 +128,7 @@ def test_from_mapping_names_its_source() -> None:
 def test_packaged_config_prefers_the_checkout_then_installed_prefixes(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from sim_world.configio import packaged_config
+    from swarm_contracts.configio import packaged_config
 
     root = Path(__file__).resolve().parent.parent
     assert packaged_config("world.yaml") == root / "config" / "world.yaml"
@@ -157,8 +157,8 @@ def test_the_packaged_yaml_files_hold_the_classes_defaults() -> None:
     # (issue 14): they must not drift apart. (The arenas exist only in YAML.)
     from sim_world.config import WorldFile
     from sim_world.config import default_config_path as world_yaml
-    from sim_world.ros.settings import RosFile
-    from sim_world.ros.settings import default_config_path as ros_yaml
+    from swarm_contracts.ros.settings import RosFile
+    from swarm_contracts.ros.settings import default_config_path as ros_yaml
     from swarm_rl.config import RobotConfig
     from swarm_rl.config import default_config_path as robot_yaml
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl import council
 from swarm_rl.config import RobotConfig
 from swarm_rl.methods import ModularMethod, StageInput, Transition

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl import actions
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from sim_world.configio import ConfigError, from_mapping, load, with_overrides
+from swarm_contracts.configio import ConfigError, from_mapping, load, with_overrides
 from swarm_rl import conformance, registry
 from swarm_rl.config import RobotConfig, default_config_path
 from swarm_rl.experiments.schema import Experiment

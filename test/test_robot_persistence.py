@@ -9,7 +9,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.persistence import LearnerStateError, read
 from swarm_rl.robot import ArenaGeometry, RobotBatch

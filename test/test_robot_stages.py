@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl import registry, rewards
 from swarm_rl.config import RewardConfig, RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sim_world import Command, WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_rl import registry
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch

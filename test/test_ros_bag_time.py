@@ -32,7 +32,7 @@ def test_clock_bytes_give_the_time() -> None:
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock
 
-    from sim_world.ros.conversions import stamp
+    from swarm_contracts.ros.stamps import stamp
     from swarm_rl.ros.recorder import clock_nanoseconds
 
     data = serialize_message(Clock(clock=stamp(123.4)))

@@ -10,7 +10,8 @@ from rclpy.serialization import deserialize_message, serialize_message
 from swarm_msgs.msg import DecisionRecord, RobotCommand, RobotObservation, WorldEvents
 
 from sim_world.ros import conversions as world_side
-from sim_world.types import Event, Events, Observation
+from swarm_contracts.ros import stamps
+from swarm_contracts.types import Event, Events, Observation
 from swarm_rl.records import DecisionRecord as DecisionRow
 from swarm_rl.ros import conversions as robot_side
 
@@ -100,7 +101,7 @@ def test_over_speed_is_clamped_keeping_the_sign() -> None:
 
 
 def test_command_row_to_message_answers_the_observation() -> None:
-    from sim_world.types import Command
+    from swarm_contracts.types import Command
 
     obs = world_side.observation_message(_observation(2), 1, 4, GEOMETRY)
     command = Command(np.array([0.1, -0.2]), np.array([0.3, 1.5]), np.array([1, 3], np.uint8))
@@ -120,7 +121,7 @@ def test_events_message_carries_every_record() -> None:
     )
     msg = _through_cdr(world_side.events_message(events, 9, 1.0, 12))
     assert isinstance(msg, WorldEvents) and (msg.tick, msg.delivered_total) == (9, 12)
-    assert world_side.seconds(msg.header.stamp) == pytest.approx(1.0)
+    assert stamps.seconds(msg.header.stamp) == pytest.approx(1.0)
     kinds = [(e.type, e.robot_id, e.base) for e in msg.events]
     assert kinds == [(1, 0, -1), (2, 1, 1)]
     assert (msg.events[1].position.x, msg.events[1].position.y) == (0.9, 0.9)
@@ -145,7 +146,7 @@ def test_decision_record_to_message() -> None:
 
 def test_stamp_round_trip() -> None:
     for seconds in (0.0, 0.1, 12.3, 43200.0):
-        assert world_side.seconds(world_side.stamp(seconds)) == pytest.approx(seconds, abs=1e-9)
+        assert stamps.seconds(stamps.stamp(seconds)) == pytest.approx(seconds, abs=1e-9)
 
 
 def test_observation_message_type() -> None:

@@ -153,7 +153,7 @@ class _Rogue:
         from rclpy.node import Node
         from swarm_msgs.msg import RobotCommand, RobotObservation
 
-        from sim_world.ros import topics
+        from swarm_contracts.ros import topics
 
         self.node = Node("rogue", namespace="/robot_1")
         self.make = RobotCommand
@@ -182,7 +182,7 @@ class _Rogue:
 def test_malformed_commands_are_counted_not_fatal(group: Group, tmp_path: Path) -> None:
     import rclpy
 
-    from sim_world.ros import runtime
+    from swarm_contracts.ros import runtime
 
     rclpy.init()
     try:

@@ -45,7 +45,7 @@ def group(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
 
 def _spin_until_exit(group: Group, name: str, nodes: list, timeout: float = 120) -> int:
     """Spin in-process `nodes` until process `name` exits; its exit code."""
-    from sim_world.ros import runtime
+    from swarm_contracts.ros import runtime
 
     executor = runtime.make_executor()
     for node in nodes:
@@ -69,7 +69,7 @@ def test_graph_lookalikes_are_no_controllers_and_no_recorder(group: Group, tmp_p
     from std_msgs.msg import String
     from swarm_msgs.msg import RobotObservation, WorldEvents
 
-    from sim_world.ros import topics
+    from swarm_contracts.ros import topics
 
     rclpy.init()
     try:
@@ -99,7 +99,7 @@ def _outside_controller(robot: int, protocol=None):
     from rclpy.node import Node
     from swarm_msgs.msg import RobotCommand, RobotObservation
 
-    from sim_world.ros import topics
+    from swarm_contracts.ros import topics
 
     node = Node("outside", namespace=f"/robot_{robot}")
     pub = node.create_publisher(RobotCommand, "command", topics.LOCKSTEP)

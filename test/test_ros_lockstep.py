@@ -196,7 +196,7 @@ def test_answers_queued_while_the_arena_was_held_up_are_no_timeout() -> None:
     # The arena itself stalled past the deadline (a blocked publish, a busy
     # machine) while every answer sat in its queue: nobody is late.
     from sim_world.ros.arena import ArenaNode
-    from sim_world.ros.runtime import StopFlag
+    from swarm_contracts.ros.runtime import StopFlag
 
     c = CommandCollector(3, LIMITS, timeout=1.0, resend=0.5)
     c.begin(7, now=time.monotonic() - 5.0)

@@ -10,8 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from sim_world import configio, load_world_config
-from sim_world.ros.settings import load_ros_config
+from sim_world import load_world_config
+from swarm_contracts import configio
+from swarm_contracts.ros.settings import load_ros_config
 from swarm_rl.config import load_robot_config
 from swarm_rl.ros.processes import Group, child_environment, executable
 
@@ -127,8 +128,8 @@ def test_controllers_take_no_clock_unless_asked_and_then_follow_it(ros_args) -> 
     from rclpy.parameter import Parameter
     from rosgraph_msgs.msg import Clock
 
-    from sim_world.ros import runtime, topics
-    from sim_world.ros.conversions import stamp
+    from swarm_contracts.ros import runtime, topics
+    from swarm_contracts.ros.stamps import stamp
     from swarm_rl.ros.controller import _options, build
 
     _, options = _options(["--robots", "0-3"])

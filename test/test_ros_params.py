@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from sim_world import load_world_config
-from sim_world.ros.settings import load_ros_config
+from swarm_contracts.ros.settings import load_ros_config
 from swarm_rl.config import load_robot_config
 from swarm_rl.ros.processes import child_environment, executable
 

@@ -3,7 +3,7 @@
 SIGTERM, SIGINT and SIGHUP stop a run cleanly (a complete bag and summary),
 whether or not the launcher re-ran itself in a network namespace; a second
 signal kills every process; a launcher killed with SIGKILL leaves no orphans
-(its children get SIGTERM from the kernel, `sim_world.ros.lifeline`).
+(its children get SIGTERM from the kernel, `swarm_contracts.ros.lifeline`).
 """
 
 from __future__ import annotations
@@ -141,7 +141,8 @@ def test_a_child_whose_parent_is_already_gone_stops_at_once() -> None:
     # the launcher died before the child could ask for the parent-death signal
     env = child_environment() | {"SWARM_PARENT_PID": "1"}  # not its parent
     script = (
-        "from sim_world.ros import lifeline; import time; lifeline.follow_parent(); time.sleep(60)"
+        "from swarm_contracts.ros import lifeline; import time\n"
+        "lifeline.follow_parent(); time.sleep(60)\n"
     )
     done = subprocess.run([sys.executable, "-c", script], env=env, timeout=30, check=False)
     assert done.returncode == -signal.SIGTERM
@@ -150,7 +151,7 @@ def test_a_child_whose_parent_is_already_gone_stops_at_once() -> None:
 def test_a_node_that_cannot_stop_gives_up_after_the_stop_deadline() -> None:
     script = (
         "import os, signal, time\n"
-        "from sim_world.ros import runtime\n"
+        "from swarm_contracts.ros import runtime\n"
         "runtime.STOP_DEADLINE = 1.0\n"
         "runtime.StopFlag().install()\n"
         "os.kill(os.getpid(), signal.SIGTERM)\n"

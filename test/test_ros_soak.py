@@ -116,7 +116,7 @@ def _flood(robot: int) -> None:
     import rclpy
     from swarm_msgs.msg import RobotCommand
 
-    from sim_world.ros import topics
+    from swarm_contracts.ros import topics
 
     rclpy.init()
     try:

@@ -9,7 +9,8 @@ from typing import Any
 import pytest
 import yaml
 
-from sim_world.ros import names, viz
+from sim_world.ros import viz
+from swarm_contracts.ros import names
 
 ROOT = Path(__file__).resolve().parent.parent
 SHIPPED = ROOT / "viz"
@@ -82,7 +83,7 @@ def test_they_name_only_topics_and_frames_the_run_has(ros_args) -> None:
     from sim_world import load_world_config
     from sim_world.ros.arena import ArenaNode
     from sim_world.ros.markers import FRAME
-    from sim_world.ros.settings import load_ros_config
+    from swarm_contracts.ros.settings import load_ros_config
 
     robots = viz.DEFAULT_ROBOTS
     node = ArenaNode(load_world_config(None, "arena1"), load_ros_config().arena, robots, 0)

@@ -17,8 +17,8 @@ from test_world_sensing import random_configuration, ray_hit_disc, ray_hit_walls
 
 from sim_world import KIND_NONE, KIND_ROBOT, KIND_WALL, Command, WorldBatch, load_world_config
 from sim_world.argos_sensing import BODY_HEIGHT, CAMERA_HEIGHT, LED_HEIGHT, LED_RING
-from sim_world.configio import with_overrides
 from sim_world.sensing import SensorModel
+from swarm_contracts.configio import with_overrides
 
 TOL = 1e-9
 

@@ -17,7 +17,7 @@ from sim_world import (
     default_config_path,
     load_world_config,
 )
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 
 
 @pytest.fixture

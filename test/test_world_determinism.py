@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from sim_world import Command, World, WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 
 # Run in this process and in fresh interpreters: a digest of every array the
 # world returns over a random-walk run (the controller's own stream is fixed).

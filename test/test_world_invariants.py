@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from sim_world import Command, WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 
 
 def forage_randomly(config, robots, worlds, ticks, seed):

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from sim_world import KIND_NONE, KIND_ROBOT, KIND_WALL, Command, World, load_world_config
-from sim_world.configio import with_overrides
 from sim_world.sensing import SensorModel
+from swarm_contracts.configio import with_overrides
 
 RAYS = 721  # per sector, edges included
 TOL = 1e-6  # m

@@ -4,7 +4,7 @@
 
 Every world setting is a read-only ROS parameter ``world.<key>`` and every
 setting of the node a parameter ``arena.<key>`` (generated from the
-configuration classes by `sim_world.ros.params`); set them with ``-p`` or a
+configuration classes by `swarm_contracts.ros.params`); set them with ``-p`` or a
 ``--params-file``. Topics, QoS and the lockstep protocol: docs/ros.md and
 `sim_world.ros.lockstep`.
 
@@ -33,23 +33,23 @@ from swarm_msgs.msg import RobotCommand, RobotObservation, WorldEvents
 from visualization_msgs.msg import MarkerArray
 
 from sim_world.config import WorldConfig, load_world_config
-from sim_world.configio import ConfigError, with_overrides
 from sim_world.placement import PlacementError
-from sim_world.ros import params, runtime, topics
 from sim_world.ros.conversions import (
     CommandLimits,
     ScanGeometry,
     empty_observation,
     events_message,
-    stamp,
 )
 from sim_world.ros.conversions import observation_message as to_message
 from sim_world.ros.handshake import ArenaHandshake, StartupError
 from sim_world.ros.lockstep import CommandCollector
 from sim_world.ros.markers import ArenaMarkers
-from sim_world.ros.settings import ArenaNodeConfig, load_ros_config
 from sim_world.ros.standard import StandardTopics
-from sim_world.types import Command
+from swarm_contracts.configio import ConfigError, with_overrides
+from swarm_contracts.ros import params, runtime, topics
+from swarm_contracts.ros.settings import ArenaNodeConfig, load_ros_config
+from swarm_contracts.ros.stamps import stamp
+from swarm_contracts.types import Command
 
 log = logging.getLogger("arena")
 DUPLICATED = "duplicate controller"  # the stop reason when a robot has two controllers

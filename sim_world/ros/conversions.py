@@ -18,11 +18,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point
 from swarm_msgs.msg import RobotCommand, RobotObservation, WorldEvent, WorldEvents
 
-from sim_world.ros import topics
+from swarm_contracts.ros import topics
+from swarm_contracts.ros.stamps import stamp
 
 SECTOR = math.pi / 4  # the 8 sensors are 45 degrees apart
 LED_MAX = RobotObservation.LED_AVOIDING
@@ -35,17 +35,6 @@ DROP_BAD_LED = "bad_led"
 DROP_WRONG_TICK = "wrong_tick"
 CLAMP_LINEAR = "clamped_linear"
 CLAMP_ANGULAR = "clamped_angular"
-
-
-def stamp(seconds: float) -> Time:
-    """A ROS time from simulated seconds (non-negative)."""
-    nanos = round(seconds * 1e9)
-    return Time(sec=nanos // 1_000_000_000, nanosec=nanos % 1_000_000_000)
-
-
-def seconds(time: Time) -> float:
-    """Simulated seconds from a ROS time."""
-    return time.sec + time.nanosec * 1e-9
 
 
 def _floats(values: np.ndarray) -> array.array:

@@ -32,8 +32,9 @@ from typing import Any
 from rclpy.event_handler import SubscriptionEventCallbacks
 from swarm_msgs.msg import Announce
 
-from sim_world.ros import runtime, topics
-from sim_world.ros.roster import PROTOCOL, Roster, ranges
+from sim_world.ros.roster import Roster, ranges
+from swarm_contracts.ros import runtime, topics
+from swarm_contracts.ros.protocol import PROTOCOL
 
 log = logging.getLogger("arena")
 RECHECK = 1.0  # wall s after a liveliness change before the recorders are counted

@@ -16,7 +16,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from sim_world.ros.conversions import stamp
+from swarm_contracts.ros.stamps import stamp
 
 FRAME = "arena"
 LED_COLOURS = (  # off, searching, carrying, avoiding

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 from swarm_msgs.msg import Announce
 
-PROTOCOL = Announce.PROTOCOL_VERSION
+from swarm_contracts.ros.protocol import PROTOCOL
+
 ROLES = {
     Announce.ROLE_ARENA: "arena",
     Announce.ROLE_CONTROLLER: "controller",

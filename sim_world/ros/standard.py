@@ -40,8 +40,10 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
 
-from sim_world.ros import cdr, topics
-from sim_world.ros.conversions import SECTOR, stamp
+from sim_world.ros import cdr
+from sim_world.ros.conversions import SECTOR
+from swarm_contracts.ros import topics
+from swarm_contracts.ros.stamps import stamp
 
 
 def scan_limits(config: Any) -> tuple[float, float]:

@@ -22,7 +22,7 @@ from typing import Any
 
 import yaml
 
-from sim_world.ros import names
+from swarm_contracts.ros import names
 
 DEFAULT_ROBOTS = 16  # the launcher's default
 SIDE = 1.2247  # the arenas' side, m (config/world.yaml)

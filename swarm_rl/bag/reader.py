@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 from rosbags.highlevel import AnyReader
 
-from sim_world.ros import names as topics
+from swarm_contracts.ros import names as topics
 
 
 class BagError(ValueError):

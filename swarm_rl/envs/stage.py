@@ -96,7 +96,7 @@ class ForagingStageEnv(ParallelEnv):
         world_config: WorldConfig | None = None,
         robot_config: RobotConfig | None = None,
     ) -> None:
-        from sim_world.configio import with_overrides
+        from swarm_contracts.configio import with_overrides
 
         _check(robots, max_cycles)
         if reward not in ("delta", "omega", "ei"):

@@ -46,8 +46,16 @@ from gymnasium import spaces
 from gymnasium.vector.utils import batch_space
 from pettingzoo import ParallelEnv
 
-from sim_world import Command, Observation, WorldConfig, fmath, load_world_config
-from sim_world.types import KIND_ROBOT, KIND_WALL, LED_CARRYING, LED_SEARCHING
+from sim_world import WorldConfig, load_world_config
+from swarm_contracts import fmath
+from swarm_contracts.types import (
+    KIND_ROBOT,
+    KIND_WALL,
+    LED_CARRYING,
+    LED_SEARCHING,
+    Command,
+    Observation,
+)
 
 __all__ = ["OBS_SIZE", "ForagingParallelEnv", "ForagingVectorEnv", "encode_observation"]
 

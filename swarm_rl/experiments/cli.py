@@ -24,7 +24,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from sim_world.configio import (
+from swarm_contracts.configio import (
     ConfigError,
     add_arguments,
     from_mapping,

@@ -17,7 +17,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from multiprocessing.managers import SyncManager
 
-from sim_world.ros import lifeline
+from swarm_contracts.ros import lifeline
 from swarm_rl.experiments.sweep import Task
 
 __all__ = ["Progress", "run_dask", "run_local"]

@@ -42,9 +42,9 @@ from collections.abc import Callable
 import numpy as np
 
 from sim_world.config import WorldConfig, load_world_config
-from sim_world.configio import ConfigError, with_overrides
-from sim_world.types import Command, Observation
 from sim_world.world import WorldBatch
+from swarm_contracts.configio import ConfigError, with_overrides
+from swarm_contracts.types import Command, Observation
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.experiments.provenance import settings_hash
 from swarm_rl.experiments.sweep import RunSpec, Task

@@ -23,7 +23,7 @@ from functools import cache
 from importlib import metadata
 from pathlib import Path
 
-from sim_world.configio import ConfigError
+from swarm_contracts.configio import ConfigError
 
 __all__ = [
     "MixedVersionsError",

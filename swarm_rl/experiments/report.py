@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-from sim_world.configio import ConfigError
+from swarm_contracts.configio import ConfigError
 from swarm_rl.experiments.analysis import (
     all_lines,
     convergence_hours,

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from sim_world.configio import ConfigError
+from swarm_contracts.configio import ConfigError
 from swarm_rl.experiments.execute import run_dask, run_local
 from swarm_rl.experiments.provenance import check_versions, code_version
 from swarm_rl.experiments.schema import Experiment

@@ -7,7 +7,7 @@ of *comparisons*. Each comparison is one kind of figure of the paper (e.g.
 A run that appears in several comparisons (modular with the delta reward is in
 all of them) is run once.
 
-Loading goes through `sim_world.configio`, so an unknown key, a wrong type or
+Loading goes through `swarm_contracts.configio`, so an unknown key, a wrong type or
 an out-of-range value is a `ConfigError` naming the file and the dotted key.
 """
 
@@ -18,7 +18,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, Field, field_validator, model_validator
 
-from sim_world.configio import Config, ConfigError, load
+from swarm_contracts.configio import Config, ConfigError, load
 from swarm_rl import registry
 
 __all__ = [

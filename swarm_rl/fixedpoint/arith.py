@@ -3,7 +3,7 @@
 The rules are docs/model.md's, section "The fixed-point modular learner":
 every function here is exact integer arithmetic over numpy int64/uint64
 arrays (or Python ints, for the scalar reference), so the results do not
-depend on the CPU. The tables are computed once with `sim_world.fmath`
+depend on the CPU. The tables are computed once with `swarm_contracts.fmath`
 (exact IEEE operations) and rounded half to even (`np.rint`); floats appear
 only there and in `quantise`, never in the learner's arithmetic.
 """
@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 ONE = 1 << 16
 """1.0 in Q16.16."""

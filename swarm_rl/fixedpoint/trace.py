@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from sim_world import WorldBatch, load_world_config
-from sim_world.configio import with_overrides
+from swarm_contracts.configio import with_overrides
 
 from ..config import RobotConfig
 from ..robot import ArenaGeometry, RobotBatch

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 from .common import argmax_rotated
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim_world import fmath
+from swarm_contracts import fmath
 
 from .common import epsilon_greedy
 

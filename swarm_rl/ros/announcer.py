@@ -19,8 +19,8 @@ from typing import Any
 import numpy as np
 from swarm_msgs.msg import Announce
 
-from sim_world.ros import topics
-from sim_world.ros.roster import PROTOCOL
+from swarm_contracts.ros import topics
+from swarm_contracts.ros.protocol import PROTOCOL
 from swarm_rl.robot import RobotBatch
 
 log = logging.getLogger("handshake")

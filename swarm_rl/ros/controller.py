@@ -37,10 +37,10 @@ from rclpy.node import Node
 from swarm_msgs.msg import Announce, DecisionRecord, RobotCommand, RobotObservation
 
 from sim_world.config import load_world_config
-from sim_world.configio import ConfigError, with_overrides
 from sim_world.placement import PlacementError, check_fits
-from sim_world.ros import params, runtime, topics
-from sim_world.ros.settings import ControllerNodeConfig, load_ros_config
+from swarm_contracts.configio import ConfigError, with_overrides
+from swarm_contracts.ros import params, runtime, topics
+from swarm_contracts.ros.settings import ControllerNodeConfig, load_ros_config
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.ros.announcer import Announcer, carried_over

@@ -12,9 +12,9 @@ import array
 import numpy as np
 from swarm_msgs.msg import DecisionRecord, RobotCommand, RobotObservation
 
-from sim_world.ros import topics
-from sim_world.ros.conversions import stamp
-from sim_world.types import Command, Observation
+from swarm_contracts.ros import topics
+from swarm_contracts.ros.stamps import stamp
+from swarm_contracts.types import Command, Observation
 from swarm_rl.records import DecisionRecord as DecisionRecordRow
 
 ACTION_SPACES = {

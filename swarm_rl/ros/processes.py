@@ -15,10 +15,10 @@ from pathlib import Path
 from types import FrameType
 from typing import IO
 
-from sim_world.ros import lifeline
+from swarm_contracts.ros import lifeline
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
-"""The signals that stop a run (as they stop each node, `sim_world.ros.runtime`)."""
+"""The signals that stop a run (as they stop each node, `swarm_contracts.ros.runtime`)."""
 
 SOURCES = Path(__file__).resolve().parents[2]
 """Where this copy of the packages lives (a checkout, or site-packages): children import it."""
@@ -96,7 +96,7 @@ class Group:
     """The processes of one run, each logging to ``logs/<name>.log``.
 
     Each child stops (SIGTERM) when the thread that started it ends with its
-    process, even by SIGKILL (`sim_world.ros.lifeline`): start them from the
+    process, even by SIGKILL (`swarm_contracts.ros.lifeline`): start them from the
     main thread.
     """
 

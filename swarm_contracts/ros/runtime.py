@@ -6,7 +6,7 @@ how the EventsExecutor runs fastest here) checks it, finishes what it was
 doing (a recorder closes its bag, a controller saves its learner) and
 returns. A process still running `STOP_DEADLINE` seconds after the first
 signal (hung in DDS teardown, say) exits on its own. Started by a launcher,
-a node also stops when the launcher dies (`sim_world.ros.lifeline`).
+a node also stops when the launcher dies (`swarm_contracts.ros.lifeline`).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from rclpy.executors import Executor
 from rclpy.signals import SignalHandlerOptions
 from rclpy.utilities import remove_ros_args
 
-from sim_world.ros import lifeline
+from swarm_contracts.ros import lifeline
 
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 """The signals that stop a node cleanly."""

@@ -35,7 +35,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
 )
 
-from sim_world.ros.names import (
+from swarm_contracts.ros.names import (
     ANNOUNCE,
     ARENA_FRAME,
     CLOCK,

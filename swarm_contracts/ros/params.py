@@ -1,4 +1,4 @@
-"""ROS parameters generated from the configuration tree (`sim_world.configio`).
+"""ROS parameters generated from the configuration tree (`swarm_contracts.configio`).
 
 A node calls `configure(node, config, prefix)` once per settings group: every
 leaf setting becomes one read-only parameter, named by its dotted key (with
@@ -35,7 +35,7 @@ from rcl_interfaces.msg import (
 )
 from rclpy.parameter import Parameter
 
-from sim_world import configio
+from swarm_contracts import configio
 
 _SCALARS = {
     bool: ParameterType.PARAMETER_BOOL,

@@ -8,7 +8,7 @@ the kernel for a signal (SIGTERM: the clean stop) when its parent dies, with
 children. A parent that died before the call (its PID no longer the
 child's parent) gets the same answer at once. So a launcher killed with
 SIGKILL leaves no orphans: every node stops as if told to, and a node that
-cannot stop gives up after `sim_world.ros.runtime.STOP_DEADLINE` seconds.
+cannot stop gives up after `swarm_contracts.ros.runtime.STOP_DEADLINE` seconds.
 
 The kernel sends the signal when the *thread* that started the child ends:
 start children from a thread that lives as long as they should (the main

@@ -3,7 +3,7 @@
 The world's and the robot's settings stay in their own files
 (``world.yaml``, ``robot.yaml``); these are only about running them as ROS
 nodes. Like every other setting they are ROS parameters too
-(`sim_world.ros.params`), under the prefixes ``arena.`` and ``controller.``.
+(`swarm_contracts.ros.params`), under the prefixes ``arena.`` and ``controller.``.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from sim_world.configio import Config, load, packaged_config
+from swarm_contracts.configio import Config, load, packaged_config
 
 Seconds = Annotated[float, Field(gt=0)]
 

@@ -1,6 +1,6 @@
 """Topic names of a swarm run (no rclpy here, so bag readers can use them without ROS).
 
-`sim_world.ros.topics` re-exports these next to the QoS profiles; the list of
+`swarm_contracts.ros.topics` re-exports these next to the QoS profiles; the list of
 topics and their types is in its docstring and in docs/ros.md.
 """
 

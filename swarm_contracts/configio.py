@@ -111,13 +111,19 @@ def load(cls: type[C], path: str | os.PathLike[str], section: str | None = None)
     return from_mapping(cls, data, str(path))
 
 
+CHECKOUT = Path(__file__).resolve().parents[1]
+"""The source checkout this module is in (its top level holds config/)."""
+
+
 def packaged_config(filename: str) -> Path:
     """The project's YAML file `filename`: this checkout's ``config/``, else an installed one.
 
     setup.py installs ``config/*.yaml`` to ``<prefix>/share/swarm_rl/config/``;
     the prefixes tried are this interpreter's and those of ``AMENT_PREFIX_PATH``.
     """
-    candidates = [Path(__file__).resolve().parent.parent / "config" / filename]
+    # swarm_contracts/ sits at the checkout's top level, next to config/ (in an
+    # installed copy this path does not exist and the share folders are tried).
+    candidates = [CHECKOUT / "config" / filename]
     prefixes = [sys.prefix, *os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep)]
     candidates += [Path(p, "share", "swarm_rl", "config", filename) for p in prefixes if p]
     for path in candidates:
