@@ -7,7 +7,8 @@
     Modular reinforcement learning for cooperative robot swarms: a pymunk world
     simulator (ROS package sim_world, executable arena) and the per-robot
     controller with eight per-sensor learners and their council (ROS package
-    swarm_rl, executable controller). One ament_python distribution installs both.
+    swarm_rl, executable controller), over the contracts they share (Python
+    package swarm_contracts). One ament_python distribution installs all three.
   </description>
   <maintainer email="maintainers@swarm-rl.example.org">swarm_rl maintainers</maintainer>
   <license>Apache-2.0</license>

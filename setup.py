@@ -1,5 +1,9 @@
 """Installs the two ROS 2 Python packages of this project, `sim_world` and `swarm_rl`.
 
+With them goes `swarm_contracts`, the plain Python package both depend on (the
+contracts between the world and the robots, issue 14); it is no ROS package of
+its own, so it has no ament index marker and no executables.
+
 One distribution holds both, since the experiments need the world and the robot
 in one process. Each package gets what `ros2 run` and `ros2 pkg` look for: an
 ament index marker in share/ament_index/resource_index/packages/, its
@@ -38,8 +42,17 @@ setup(
     description="Modular reinforcement learning for cooperative robot swarms (ROS 2)",
     license="Apache-2.0",
     python_requires=">=3.10",
-    packages=find_packages(include=["sim_world", "sim_world.*", "swarm_rl", "swarm_rl.*"]),
-    package_data={"sim_world": ["py.typed"], "swarm_rl": ["py.typed"]},
+    packages=find_packages(
+        include=[
+            "swarm_contracts",
+            "swarm_contracts.*",
+            "sim_world",
+            "sim_world.*",
+            "swarm_rl",
+            "swarm_rl.*",
+        ]
+    ),
+    package_data={pkg: ["py.typed"] for pkg in ("swarm_contracts", "sim_world", "swarm_rl")},
     data_files=_data_files(),
     install_requires=["numpy", "pyyaml", "pymunk", "pydantic"],
     zip_safe=True,

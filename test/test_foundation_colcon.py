@@ -51,6 +51,8 @@ def test_colcon_builds_the_interface_and_python_packages(tmp_path: Path) -> None
     install = tmp_path / "install"
     index = install / "swarm_rl" / "share" / "ament_index" / "resource_index" / "packages"
     assert {"sim_world", "swarm_rl"} <= {p.name for p in index.iterdir()}
+    contracts = (install / "swarm_rl" / "lib").glob("python*/site-packages/swarm_contracts")
+    assert {"configio.py", "ros"} <= {p.name for d in contracts for p in d.iterdir()}
     assert (install / "swarm_msgs" / "share" / "swarm_msgs" / "msg" / "RobotCommand.msg").is_file()
     generated = list((install / "swarm_msgs" / "lib").rglob("_robot_command.py"))
     assert generated, "no Python code generated for swarm_msgs"

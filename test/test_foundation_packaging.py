@@ -15,6 +15,8 @@ ROOT = Path(__file__).resolve().parent.parent
 ROS_PACKAGES = ("sim_world", "swarm_rl")
 EXECUTABLES = {"sim_world": ["arena"], "swarm_rl": ["controller", "recorder"]}
 """What users type after `ros2 run <package>`."""
+CORES = ("swarm_contracts", "sim_world", "swarm_rl")
+"""The Python packages installed; each keeps rclpy and messages in its ros/ subpackage."""
 
 
 @pytest.fixture(autouse=True)
@@ -66,21 +68,21 @@ def test_package_xml_declares_every_ros_package_the_code_imports() -> None:
     from ament_index_python.packages import get_packages_with_prefixes
 
     ros_packages = set(get_packages_with_prefixes()) - set(ROS_PACKAGES)
-    imported = (_imported_roots(ROOT / "sim_world") | _imported_roots(ROOT / "swarm_rl")) & (
-        ros_packages
-    )
+    imported = set().union(*(_imported_roots(ROOT / core) for core in CORES)) & ros_packages
     declared = {d.name for d in parse_package(ROOT / "package.xml").exec_depends}
     assert imported <= declared, f"imported but not in package.xml: {imported - declared}"
 
 
-@pytest.mark.parametrize("core", ROS_PACKAGES)
+@pytest.mark.parametrize("core", CORES)
 def test_cores_never_import_ros(core: str) -> None:
-    # The world and robot cores stay free of rclpy and message types; only their
-    # ros/ adapters may import them.
+    # The contracts, the world and robot cores stay free of rclpy and message types;
+    # only their ros/ subpackages may import them.
     from ament_index_python.packages import get_packages_with_prefixes
 
     ros = set(get_packages_with_prefixes()) - set(ROS_PACKAGES)
-    for path in (ROOT / core).rglob("*.py"):
+    paths = list((ROOT / core).rglob("*.py"))
+    assert paths, f"{core}/ has no modules"
+    for path in paths:
         if "ros" in path.relative_to(ROOT / core).parts[:-1]:
             continue
         found = _imported_roots_of_file(path) & ros
