@@ -1,4 +1,4 @@
-# Settings of the ROS layer (sim_world/ros/settings.py documents every key).
+# Settings of the ROS layer (swarm_contracts/ros/settings.py documents every key).
 # Each is also a ROS parameter: arena.<key> on the arena node,
 # controller.<key> on a controller node.
 arena:
