@@ -127,11 +127,14 @@ def _flood(robot: int) -> None:
             assert time.monotonic() < deadline, "the flood found no readers"
             rclpy.spin_once(node, timeout_sec=0.1)
         msg = RobotCommand(tick=FLOOD_TICK, robot_id=robot, led_state=0, sender=0)
+        # Bursts of 100 (the topic's reliable KEEP_LAST history holds 500), each
+        # acknowledged by both readers before the next: a burst beyond the
+        # history would overwrite samples not yet delivered, and then neither
+        # the arena nor the bag could count them all (seen once: 500 of 1,000).
         for _ in range(FLOOD // 100):
             for _msg in range(100):
                 pub.publish(msg)
-            rclpy.spin_once(node, timeout_sec=0.05)
-        assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=30))
+            assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=30))
         node.destroy_node()
     finally:
         rclpy.shutdown()
