@@ -127,14 +127,16 @@ def _flood(robot: int) -> None:
             assert time.monotonic() < deadline, "the flood found no readers"
             rclpy.spin_once(node, timeout_sec=0.1)
         msg = RobotCommand(tick=FLOOD_TICK, robot_id=robot, led_state=0, sender=0)
-        # Bursts of 100 (the topic's reliable KEEP_LAST history holds 500), each
-        # acknowledged by both readers before the next: a burst beyond the
-        # history would overwrite samples not yet delivered, and then neither
-        # the arena nor the bag could count them all (seen once: 500 of 1,000).
+        # Bursts of 100 (the topic's reliable KEEP_LAST histories hold 500),
+        # each acknowledged by both readers, then 0.2 s for them to take it in:
+        # a burst beyond a history overwrites samples not yet taken, and then
+        # neither the arena nor the bag could count them all (seen once: 500
+        # of 1,000). Still 500 commands a second on a 10 Hz topic.
         for _ in range(FLOOD // 100):
             for _msg in range(100):
                 pub.publish(msg)
             assert pub.wait_for_all_acked(rclpy.duration.Duration(seconds=30))
+            time.sleep(0.2)  # pacing the load generator, not waiting for a state
         node.destroy_node()
     finally:
         rclpy.shutdown()
