@@ -23,6 +23,7 @@ from pathlib import Path
 
 import pytest
 
+from swarm_contracts.ros import lifeline
 from swarm_rl.bag.reader import read_run
 from swarm_rl.fixedpoint import firmware, trace
 from swarm_rl.ros.processes import child_environment
@@ -52,7 +53,8 @@ def test_a_36_robot_ros_run_decides_as_python_the_host_build_and_the_avr(
     argv = [sys.executable, "-m", "launch_scripts.swarm", "--robots", str(ROBOTS), "--seed",
             str(SEED), "--duration", str(TICKS / 10), "--arithmetic", "fixed", "--out",
             str(out), "--quiet"]  # fmt: skip
-    done = subprocess.run(argv, cwd=ROOT, env=child_environment(), capture_output=True,
+    env = lifeline.child_environment(child_environment())  # stops if pytest is killed
+    done = subprocess.run(argv, cwd=ROOT, env=env, capture_output=True,
                           text=True, timeout=900)  # fmt: skip
     assert done.returncode == 0, done.stdout + done.stderr
     run = read_run(out, robots=ROBOTS)

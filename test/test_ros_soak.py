@@ -28,6 +28,7 @@ import numpy as np
 import pytest
 from proctree import alive, command_line, descendants, rss_kib
 
+from swarm_contracts.ros import lifeline
 from swarm_rl.bag.reader import read_run
 from swarm_rl.ros.processes import Group, child_environment
 
@@ -54,7 +55,9 @@ class Soak:
         ]  # fmt: skip
         (out.parent / "policy").mkdir()
         self.launcher = subprocess.Popen(
-            argv, cwd=ROOT, env=child_environment(), start_new_session=True,
+            # the launcher stops its swarm if pytest itself is killed (CI cancelled)
+            argv, cwd=ROOT, env=lifeline.child_environment(child_environment()),
+            start_new_session=True,
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
         )  # fmt: skip
         self.started: dict[int, str] = {}
