@@ -99,13 +99,18 @@ def test_the_trace_file_round_trips(tmp_path):
     assert records[2].startswith("C 2 6554 65536 65536 65536 0 1 0 0 65536 0 0 0 0")
 
 
+def _two_worlds(overrides: dict, seeds: list[int]):
+    """Fixed-mode robot settings, arena 1's geometry, 2 worlds of 12 robots reset to `seeds`."""
+    world_config = load_world_config(arena="arena1")
+    world = WorldBatch(world_config, 12, 2)
+    obs, _ = world.reset(seeds=seeds)
+    geometry = ArenaGeometry.from_arena(world_config.arena)
+    return trace.fixed_config(overrides), geometry, world, obs
+
+
 def test_one_robot_alone_decides_as_in_the_batch_in_a_world():
     """Fixed mode: a robot fed its own observations is its row of a 2-world batch."""
-    config = trace.fixed_config({"council.sigma_unit": "step"})
-    world_config = load_world_config(arena="arena1")
-    geometry = ArenaGeometry.from_arena(world_config.arena)
-    world = WorldBatch(world_config, 12, 2)
-    obs, _ = world.reset(seeds=[5, 6])
+    config, geometry, world, obs = _two_worlds({"council.sigma_unit": "step"}, [5, 6])
     batch = RobotBatch.for_worlds(config, geometry, [5, 6], 12)
     rows = (3, 19)
     alone = {row: RobotBatch(config, geometry, [5 + row // 12], [row % 12]) for row in rows}
@@ -130,11 +135,7 @@ def test_one_robot_alone_decides_as_in_the_batch_in_a_world():
 
 def test_save_and_resume_mid_run_is_the_uninterrupted_run(tmp_path):
     """Fixed mode in a world: save at tick 260 (PCG32 state included), resume, same future."""
-    config = trace.fixed_config({"ucb.bonus_scale": "range"})
-    world_config = load_world_config(arena="arena1")
-    geometry = ArenaGeometry.from_arena(world_config.arena)
-    world = WorldBatch(world_config, 12, 2)
-    obs, _ = world.reset(seeds=[7, 8])
+    config, geometry, world, obs = _two_worlds({"ucb.bonus_scale": "range"}, [7, 8])
     straight = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
     observations = []
     for _ in range(520):

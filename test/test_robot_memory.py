@@ -25,14 +25,16 @@ def test_state_counts_are_the_papers():
     assert not rows["r_learning", "extended"].implemented
 
 
-def test_cli_prints_every_method_and_table_1(source_env):
-    out = subprocess.run(
-        [sys.executable, "-m", "swarm_rl.memory"],
-        capture_output=True,
-        text=True,
-        env=source_env,
+def _memory_cli(env: dict[str, str]) -> str:
+    """What ``python -m swarm_rl.memory`` prints."""
+    return subprocess.run(
+        [sys.executable, "-m", "swarm_rl.memory"], capture_output=True, text=True, env=env,
         check=True,
-    ).stdout
+    ).stdout  # fmt: skip
+
+
+def test_cli_prints_every_method_and_table_1(source_env):
+    out = _memory_cli(source_env)
     for name in registry.names():
         assert name in out
     for robot in memory.TABLE_1_RAM:
@@ -51,13 +53,7 @@ def test_the_measured_avr_figures_are_printed_beside_the_estimates(source_env):
     assert measured is not None, "firmware/measured.json: python bench/bench_firmware.py --write"
     assert measured["sram_plus_stack_bytes"] <= memory.TABLE_1_RAM["Kilobot"]
     assert measured["flash_bytes"] <= memory.TABLE_1_FLASH["Kilobot"]
-    out = subprocess.run(
-        [sys.executable, "-m", "swarm_rl.memory"],
-        capture_output=True,
-        text=True,
-        env=source_env,
-        check=True,
-    ).stdout
+    out = _memory_cli(source_env)
     assert "Measured: modular binary/fixed in C" in out
     assert f"= {measured['sram_plus_stack_bytes']:,d} B" in out
     assert f"flash: {measured['flash_bytes']:,d} B" in out
