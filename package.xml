@@ -32,13 +32,22 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-pydantic</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <!-- pymunk 7.4 (its pymunk.batch module), numba (with an llvmlite recent enough
-       for its fma), rosbags, pyarrow, dask, tqdm and, for
-       the tests, mcap-ros2-support have no rosdep keys at the versions needed:
-       on a ROS install they come from PyPI, `pip install -r requirements-ros.txt`
-       (README, "On a ROS 2 install"). -->
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-pandas</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-rosbags-pip</exec_depend>
+  <exec_depend>python3-gymnasium-pip</exec_depend>
+  <!-- Keys checked against ros/rosdistro rosdep/python.yaml (commit 8468e88, 2026-08-22).
+       No rosdep key there, or none at the version needed: pymunk 7.4 (its
+       pymunk.batch module), numba (an llvmlite recent enough for its fma; apt's
+       python3-numba is older), mcap, pyarrow, dask, distributed, pettingzoo. On a
+       ROS install they come from PyPI: `pip install -r requirements-ros.txt`
+       (README, "On a ROS 2 install"); test/test_foundation_packaging.py keeps the
+       two lists complete and apart. -->
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <test_depend>mcap-ros2-support</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

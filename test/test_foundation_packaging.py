@@ -111,3 +111,67 @@ def test_setup_registers_both_ros_packages() -> None:
         assert (markers / package).is_file()
         assert (ROOT / "resource" / package).is_file()
     assert os.access(ROOT / "tools" / "setup.sh", os.X_OK)
+
+
+ROSDEP_KEYS = {
+    # rosdep key (ros/rosdistro rosdep/python.yaml) -> the PyPI distribution it installs
+    "python3-numpy": "numpy",
+    "python3-yaml": "pyyaml",
+    "python3-pydantic": "pydantic",
+    "python3-matplotlib": "matplotlib",
+    "python3-scipy": "scipy",
+    "python3-pandas": "pandas",
+    "python3-tqdm": "tqdm",
+    "python3-rosbags-pip": "rosbags",
+    "python3-gymnasium-pip": "gymnasium",
+    "python3-pytest": "pytest",
+    "python3-pytest-timeout": "pytest-timeout",
+    "mcap-ros2-support": "mcap-ros2-support",
+}
+COMES_WITH = {"pydantic-core": "pydantic"}
+"""Distributions imported directly that a declared one always installs."""
+COMES_WITH = {"pydantic-core": "pydantic"}
+"""Distributions imported directly that a declared one always installs."""
+
+
+def _distribution_name(name: str) -> str:
+    return name.lower().replace("_", "-")
+
+
+def test_every_third_party_import_comes_from_rosdep_or_requirements_ros() -> None:
+    """On a ROS install each distribution the code imports is a rosdep key or a pip line, once."""
+    from importlib.metadata import packages_distributions
+
+    package = parse_package(ROOT / "package.xml")
+    keys = {d.name for d in (*package.exec_depends, *package.test_depends)}
+    unknown = {k for k in keys if k.startswith("python3-") or k == "mcap-ros2-support"}
+    assert unknown <= set(ROSDEP_KEYS), (
+        f"keys without a known PyPI name: {unknown - set(ROSDEP_KEYS)}"
+    )
+    from_rosdep = {ROSDEP_KEYS[k] for k in unknown}
+    pip_lines = [
+        line.split("#")[0].strip()
+        for line in (ROOT / "requirements-ros.txt").read_text().splitlines()
+    ]
+    from_pip = {
+        _distribution_name(line.split("=")[0].split(">")[0].split("<")[0])
+        for line in pip_lines
+        if line
+    }
+    assert not from_rosdep & from_pip, f"listed twice: {from_rosdep & from_pip}"
+    from ament_index_python.packages import get_packages_with_prefixes
+
+    ros_packages = set(get_packages_with_prefixes())
+    modules = packages_distributions()
+    imported = set().union(*(_imported_roots(ROOT / core) for core in (*CORES, "launch_scripts")))
+    needed = set()
+    for module in imported - ros_packages - set(sys.stdlib_module_names) - set(CORES):
+        for dist in modules.get(module, []):
+            name = _distribution_name(dist)
+            if not name.startswith("ros-"):
+                needed.add(COMES_WITH.get(name, name))
+    missing = needed - from_rosdep - from_pip
+    assert not missing, (
+        f"imported, but neither a rosdep key nor in requirements-ros.txt: {missing}"
+    )
+    assert {"pymunk", "numba", "pettingzoo"} <= needed, needed  # the check sees the imports
