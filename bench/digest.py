@@ -19,7 +19,7 @@ was regenerated when the simulation's exp, log, sin, cos and atan2 moved
 from numpy and the C library to swarm_contracts.fmath (issue 15): since then no
 digest depends on the CPU. Checked identical on an Intel Xeon with AVX-512
 under NPY_DISABLE_CPU_FEATURES unset, "X86_V4" and "X86_V3 X86_V4", and
-with NUMBA_CPU_NAME=generic (test/test_cpu_independence.py runs all four in
+with NUMBA_CPU_NAME=generic (test/foundation/test_cpu_independence.py runs all four in
 CI), and on an AMD EPYC with AVX2 and no AVX-512 (2026-12-16: all 21
 digests match the golden file made on the Xeon). Before that change the
 robot cases differed between AVX-512 and AVX2 code paths.

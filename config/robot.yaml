@@ -21,7 +21,7 @@ method:
   name: modular                # a registered method: random | dynamic_window | modular | r_learning | q_learning_ct | r_learning_algorithmic (docs/methods.md)
   state: binary                # modular only: binary | extended
 reward:
-  kind: delta                  # delta (Eq. 3) | omega (Eq. 2) | ei (a cost)
+  kind: delta                  # delta (Eq. 4) | omega (Eq. 3) | ei (a cost)
   alpha: 1.0
   beta: 1.0
   cbar: own                    # the others' collision time estimated by the robot's own C_k

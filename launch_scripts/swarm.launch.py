@@ -18,7 +18,7 @@ Not mapped: ``--allow-network`` (launch never isolates DDS; keep runs apart
 with ``ROS_DOMAIN_ID`` on a real install). Unlike the launcher, the launch
 does not print the bag's summary (``python -m swarm_rl.bag summary OUT``).
 launch and launch_ros cannot be installed on the development machines:
-there ``test/test_ros_launch_file.py`` evaluates this file with stand-ins
+there ``test/ros/test_ros_launch_file.py`` evaluates this file with stand-ins
 for the launch API and runs the nodes it describes, without launch itself.
 """
 

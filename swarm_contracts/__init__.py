@@ -10,5 +10,5 @@ and it depends on neither. What belongs here is what the two sides must agree on
 
 The ROS side of the contracts (names, QoS, node runtime, parameters) lives in
 `swarm_contracts.ros`; nothing outside that subpackage imports rclpy or message types.
-The test `test/test_foundation_layers.py` keeps these rules.
+The test `test/foundation/test_foundation_layers.py` keeps these rules.
 """

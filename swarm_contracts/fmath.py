@@ -15,7 +15,7 @@ and ``where``), each applied by numpy elementwise in a fixed order. numpy's
 SIMD loops for these operations all round the same way, and numpy never
 fuses a multiply and an add across ufunc calls, so the bits of every result
 are the same on every x86-64 (or other IEEE) CPU and numpy build. Accuracy
-(checked by ``test/test_fmath.py`` against the C library on a million
+(checked by ``test/foundation/test_cpu_independence.py`` against the C library on a million
 arguments): within 2 units in the last place over the documented domain.
 
 Algorithms (classic argument reduction and a truncated series; the series

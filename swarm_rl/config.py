@@ -99,16 +99,16 @@ class MethodConfig(Config):
 
 
 class RewardConfig(Config):
-    """The stage reward (paper Eq. 2, 3)."""
+    """The stage reward (paper Eq. 3, 4)."""
 
     kind: Literal["delta", "omega", "ei"] = "delta"
-    """delta (difference reward, Eq. 3), omega (P - C, Eq. 2) or ei (C / (C + P), a cost)."""
+    """delta (difference reward, Eq. 4), omega (P - C, Eq. 3) or ei (C / (C + P), a cost)."""
     alpha: float = Field(1.0, ge=0.0)
-    """Eq. 3's alpha: rate of productivity lost per second in collision."""
+    """Eq. 4's alpha: rate of productivity lost per second in collision."""
     beta: float = Field(1.0, ge=0.0)
-    """Eq. 3's beta: rate of productivity gained per second of foraging."""
+    """Eq. 4's beta: rate of productivity gained per second of foraging."""
     cbar: Literal["own"] = "own"
-    """Estimate of the others' collision time in Eq. 3: 'own' = this robot's C_k."""
+    """Estimate of the others' collision time in Eq. 4: 'own' = this robot's C_k."""
 
 
 class UCBConfig(Config):

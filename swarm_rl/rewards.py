@@ -1,4 +1,4 @@
-"""Stage rewards (paper Section 3, Eq. 2 and 3), vectorised over stages.
+"""Stage rewards (paper Section 3, Eq. 3 and 4), vectorised over stages.
 
 C is the stage's collision time (from the stage's start until the robot is
 clear), P its productive time (from then until the next stage begins), both
@@ -21,7 +21,7 @@ REWARDS = ("delta", "omega", "ei")
 def delta(c: np.ndarray, p: np.ndarray, n: np.ndarray, alpha: float, beta: float) -> np.ndarray:
     """Difference reward, seconds.
 
-    Eq. 3: Delta_k = beta P_k - alpha C_k - (n - 1)(alpha + beta) Cbar_k, where
+    Eq. 4: Delta_k = beta P_k - alpha C_k - (n - 1)(alpha + beta) Cbar_k, where
     Cbar_k, the robot's estimate of the others' collision time, is its own C_k
     (it cannot observe theirs; docs/model.md).
     """
@@ -30,7 +30,7 @@ def delta(c: np.ndarray, p: np.ndarray, n: np.ndarray, alpha: float, beta: float
 
 
 def omega(c: np.ndarray, p: np.ndarray) -> np.ndarray:
-    """Self-interest reward, seconds. Eq. 2: omega_k = P_k - C_k."""
+    """Self-interest reward, seconds. Eq. 3: omega_k = P_k - C_k."""
     return p - c
 
 

@@ -7,7 +7,7 @@ from then on those bytes are overwritten with `struct.pack_into` and the
 buffer is published as it is (rclpy's ``Publisher.publish`` takes
 serialized bytes). A tick then costs no Python-to-C message conversion:
 about a third of the CPU time of building and publishing the message
-objects (docs/benchmarks.md). `test/test_ros_standard.py` checks the bytes
+objects (docs/benchmarks.md). `test/ros/test_ros_standard.py` checks the bytes
 against rclpy's serialization of the same message.
 """
 

@@ -1,6 +1,6 @@
 """An outside client: standard message types only (no swarm_msgs, no project code).
 
-Run by test/test_ros_standard.py against an arena in real-time mode: it
+Run by test/ros/test_ros_standard.py against an arena in real-time mode: it
 waits for robot_0's scan, odometry and /tf, turns robot 0 and drives it
 through robot_0/cmd_vel, and prints what it saw as one JSON line.
 """

@@ -21,7 +21,7 @@ import pytest
 from swarm_rl.bag.reader import read_run
 
 pytestmark = pytest.mark.ros
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ROBOTS, SEED, DURATION = 4, 11, 30.0
 
 

@@ -10,7 +10,7 @@ from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_rl.experiments.schema import load_experiment
 from swarm_rl.experiments.sweep import expand, lines_of, make_tasks
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "config" / "experiments" / "paper.yaml"
 QUICK = ROOT / "config" / "experiments" / "quick.yaml"
 

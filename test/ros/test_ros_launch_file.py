@@ -27,7 +27,7 @@ from swarm_rl.bag.reader import read_run
 from swarm_rl.ros.processes import Group, child_environment, executable
 
 pytestmark = pytest.mark.ros
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 LAUNCH_FILE = ROOT / "launch_scripts" / "swarm.launch.py"
 
 

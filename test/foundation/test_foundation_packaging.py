@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from catkin_pkg.package import parse_package
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ROS_PACKAGES = ("sim_world", "swarm_rl")
 EXECUTABLES = {"sim_world": ["arena"], "swarm_rl": ["controller", "recorder"]}
 """What users type after `ros2 run <package>`."""

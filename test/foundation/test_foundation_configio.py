@@ -130,7 +130,7 @@ def test_packaged_config_prefers_the_checkout_then_installed_prefixes(
 ) -> None:
     from swarm_contracts.configio import packaged_config
 
-    root = Path(__file__).resolve().parent.parent
+    root = Path(__file__).resolve().parents[2]
     assert packaged_config("world.yaml") == root / "config" / "world.yaml"
     installed = tmp_path / "share" / "swarm_rl" / "config" / "only_installed.yaml"
     installed.parent.mkdir(parents=True)

@@ -7,7 +7,7 @@ from pathlib import Path
 import pandas as pd
 import pyarrow.parquet as pq
 
-STORE = Path(__file__).resolve().parent.parent / "results" / "readings" / "results.parquet"
+STORE = Path(__file__).resolve().parents[2] / "results" / "readings" / "results.parquet"
 
 
 def test_the_documented_pandas_recipe_runs() -> None:

@@ -24,7 +24,7 @@ from swarm_rl.bag.reader import read_run
 from swarm_rl.ros.processes import child_environment
 
 pytestmark = pytest.mark.ros
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture

@@ -15,7 +15,7 @@ from swarm_rl.config import RobotConfig, default_config_path
 from swarm_rl.experiments.schema import Experiment
 from swarm_rl.robot import RobotBatch
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = "blind_bandit"
 
 

@@ -12,7 +12,7 @@ import yaml
 
 from swarm_rl.ros.processes import child_environment
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 DURATION = 6.0
 DT = 0.1
 

@@ -19,7 +19,7 @@ from swarm_rl.experiments.report import render_report
 from swarm_rl.experiments.schema import load_experiment
 from swarm_rl.experiments.sweep import RunSpec, expand
 
-PAPER = Path(__file__).resolve().parent.parent / "config" / "experiments" / "paper.yaml"
+PAPER = Path(__file__).resolve().parents[2] / "config" / "experiments" / "paper.yaml"
 BASE = {"arena1": 100.0, "arena2": 50.0, "arena3": 130.0}
 
 

@@ -19,7 +19,7 @@ from swarm_rl.config import load_robot_config
 from swarm_rl.ros.processes import child_environment, executable
 
 pytestmark = pytest.mark.ros
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ARENA = ("sim_world", "arena")
 CONTROLLER = ("swarm_rl", "controller")
 RECORDER = ("swarm_rl", "recorder")

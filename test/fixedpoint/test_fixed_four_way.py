@@ -29,7 +29,7 @@ from swarm_rl.fixedpoint import firmware, trace
 from swarm_rl.ros.processes import child_environment
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ROBOTS, SEED, TICKS = 36, 3, 4200
 
 

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 ROBOT_HARNESSES = ("swarm_rl/ros/", "swarm_rl/experiments/", "swarm_rl/envs/", "swarm_rl/bag/")
 """Parts of `swarm_rl` that run the world next to the robots; the rest is the robot core."""

@@ -16,7 +16,7 @@ import pytest
 from swarm_rl.ros.processes import Group, child_environment, executable
 
 pytestmark = pytest.mark.ros
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ARENA = ("sim_world", "arena")
 CONTROLLER = ("swarm_rl", "controller")
 RECORDER = ("swarm_rl", "recorder")

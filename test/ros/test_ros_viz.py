@@ -12,7 +12,7 @@ import yaml
 from sim_world.ros import viz
 from swarm_contracts.ros import names
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "viz"
 
 

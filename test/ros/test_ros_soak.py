@@ -33,7 +33,7 @@ from swarm_rl.bag.reader import read_run
 from swarm_rl.ros.processes import Group, child_environment
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ROBOTS = 36
 DURATION = 700.0  # simulated s; progress is logged every 70 s, SIGTERM comes after 630
 FLOOD = 1000  # commands with sender 0, all to be counted and recorded

@@ -14,7 +14,7 @@ from sim_world import load_world_config
 from sim_world.ros import standard
 from swarm_rl.ros.processes import Group, child_environment, executable
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_scan_ranges_are_from_the_centre_and_never_below_range_min() -> None:
@@ -108,7 +108,7 @@ def test_the_vendored_tf2_msgs_has_ros_type_hash() -> None:
 
 
 # ---- through DDS -------------------------------------------------------------------------
-CLIENT = Path(__file__).resolve().parent / "support" / "standard_client.py"
+CLIENT = Path(__file__).resolve().parents[1] / "support" / "standard_client.py"
 
 
 @pytest.mark.ros

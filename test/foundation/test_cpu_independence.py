@@ -22,7 +22,7 @@ import pytest
 
 from swarm_contracts import fmath
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _ulps(got: np.ndarray, ref: np.ndarray) -> float:
