@@ -2,6 +2,13 @@
 
 ``python -m launch_scripts.swarm --robots 16 --method modular --duration 180 --out runs/demo``
 
+Every robot and world setting is also a flag of its dotted name, generated
+from the configuration tree as the experiment CLI's are (``--robot.ucb.exploration
+0.5``, ``--world.pucks.count 40``; ``--help`` lists them); the nodes get them as
+their ROS parameters (``-p robot.ucb.exploration:=0.5``). ``--method``,
+``--reward`` and ``--arithmetic`` are shortcuts for ``--robot.method.name``,
+``--robot.reward.kind`` and ``--robot.ucb.arithmetic``.
+
 Starts the recorder, the controllers (one process per robot by default;
 ``--hosted`` puts every robot node in one process, ``--per-process K`` K per
 process) and the arena, each as ``ros2 run`` would (the executables found
@@ -38,10 +45,16 @@ import time
 from pathlib import Path
 from types import FrameType
 
-from sim_world.config import load_world_config
+from sim_world.config import (
+    add_world_arguments,
+    load_world_config,
+    with_world_overrides,
+    world_overrides,
+)
 from sim_world.placement import PlacementError, check_fits
-from swarm_contracts.configio import ConfigError
+from swarm_contracts.configio import ConfigError, parameter_arguments, with_overrides
 from swarm_contracts.ros import lifeline
+from swarm_rl.config import SHORTCUTS, add_robot_arguments, load_robot_config, robot_overrides
 from swarm_rl.ros import processes
 
 GRACE = 10.0  # wall seconds a node gets to stop after SIGINT
@@ -53,7 +66,7 @@ def _parser() -> argparse.ArgumentParser:
         prog="python -m launch_scripts.swarm", description=__doc__.split("\n\n")[0]
     )
     p.add_argument("--robots", type=int, default=16, help="robots (default 16)")
-    p.add_argument("--method", default="modular", help="collision-avoidance method")
+    p.add_argument("--method", help="collision-avoidance method (default modular)")
     p.add_argument("--reward", help="reward (delta, omega, ei; default: robot.yaml)")
     p.add_argument("--arithmetic", help="modular learner: float or fixed (default: robot.yaml)")
     p.add_argument("--arena", default="arena1", help="arena name in world.yaml")
@@ -75,6 +88,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--startup-timeout", type=float, default=120.0, help="wall s (120)")
     p.add_argument("--allow-network", action="store_true", help="run DDS un-isolated")
     p.add_argument("--quiet", action="store_true", help="do not echo the arena's log")
+    # every robot and world setting as a flag, generated from the configuration tree
+    # (as the experiment CLI's); they reach the nodes as their ROS parameters
+    add_robot_arguments(p)
+    add_world_arguments(p)
     return p
 
 
@@ -89,6 +106,11 @@ def _check(parser: argparse.ArgumentParser, options: argparse.Namespace) -> None
         world = load_world_config(None, options.arena)
     except ConfigError as error:
         parser.error(f"--arena {options.arena}: {error}")
+    try:
+        world = with_world_overrides(world, world_overrides(options))
+        with_overrides(load_robot_config(), robot_overrides(options), "command line", "robot.")
+    except ConfigError as error:
+        parser.error(str(error))
     try:
         check_fits(world, options.robots)
     except PlacementError as error:
@@ -126,11 +148,18 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
             options.bag_time,
         ]
     per = options.robots if options.hosted else options.per_process
+    robot = robot_overrides(options)
+    # the shortcuts' settings travel as the shortcut flags, the others as ROS parameters
+    method = robot.pop(SHORTCUTS["method"], "modular")
+    reward, arithmetic = (
+        robot.pop(SHORTCUTS["reward"], None),
+        robot.pop(SHORTCUTS["arithmetic"], None),
+    )
     ctl = [py, processes.executable("swarm_rl", "controller"), *common]
-    ctl += ["--method", options.method, "--learning", options.learning]
+    ctl += ["--method", method, "--learning", options.learning]
     for flag, value in (
-        ("--reward", options.reward),
-        ("--arithmetic", options.arithmetic),
+        ("--reward", reward),
+        ("--arithmetic", arithmetic),
         ("--policy-in", options.policy_in),
         ("--policy-out", options.policy_out),
     ):
@@ -140,6 +169,8 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
         name = f"controller_{ids[0]}" if len(ids) == 1 else f"controller_{ids[0]}-{ids[-1]}"
         spec = str(ids[0]) if len(ids) == 1 else f"{ids[0]}-{ids[-1]}"
         out[name] = [*ctl, "--robots", spec]
+        if robot:
+            out[name] += ["--ros-args", *parameter_arguments(robot, "robot.")]
     out["arena"] = [
         py, processes.executable("sim_world", "arena"), *common,
         "--robots", str(options.robots), "--duration", str(options.duration),
@@ -147,6 +178,7 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
         "--ros-args", "-p", f"arena.recorders:={0 if options.no_record else 1}",
         "-p", f"arena.startup_timeout:={float(options.startup_timeout)}",
         "-p", f"arena.standard_topics:={str(not options.no_standard).lower()}",
+        *parameter_arguments(world_overrides(options), "world."),
     ]  # fmt: skip
     return out
 

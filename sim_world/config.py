@@ -9,6 +9,7 @@ in ``_deg``; the properties without that suffix give radians.
 
 from __future__ import annotations
 
+import argparse
 import math
 import os
 from pathlib import Path
@@ -17,7 +18,16 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field
 
-from swarm_contracts.configio import Config, ConfigError, from_mapping, load, packaged_config
+from swarm_contracts.configio import (
+    Config,
+    ConfigError,
+    add_arguments,
+    from_mapping,
+    load,
+    overrides_from_arguments,
+    packaged_config,
+    with_overrides,
+)
 
 __all__ = [
     "SECTORS",
@@ -30,8 +40,11 @@ __all__ = [
     "WorldConfig",
     "WorldFile",
     "WorldSettings",
+    "add_world_arguments",
     "default_config_path",
     "load_world_config",
+    "with_world_overrides",
+    "world_overrides",
 ]
 
 SECTORS = 8
@@ -233,4 +246,29 @@ def load_world_config(
     data.update(name=arena, arena=whole.arenas[arena].model_dump())
     config = from_mapping(WorldConfig, data, str(path))
     _check_geometry(config, str(path))
+    return config
+
+
+WORLD_FLAGS_SKIP = ("name", "arena.")
+"""World settings without a flag: the arena is chosen by name, its geometry is the file's."""
+
+
+def add_world_arguments(parser: argparse.ArgumentParser) -> None:
+    """A ``--world.KEY`` flag per world setting, generated from the configuration tree."""
+    add_arguments(parser, load_world_config(), "world.", skip=WORLD_FLAGS_SKIP)
+
+
+def world_overrides(namespace: argparse.Namespace) -> dict[str, object]:
+    """The world settings given as ``--world.KEY`` flags (dotted keys, without the prefix)."""
+    return overrides_from_arguments(namespace, "world.")
+
+
+def with_world_overrides(
+    config: WorldConfig, overrides: dict[str, object], source: str = "command line"
+) -> WorldConfig:
+    """`config` with `overrides`, validated like the file (geometry included)."""
+    if not overrides:
+        return config
+    config = with_overrides(config, overrides, source, "world.")
+    _check_geometry(config, source)
     return config

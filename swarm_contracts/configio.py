@@ -38,6 +38,7 @@ __all__ = [
     "load",
     "overrides_from_arguments",
     "packaged_config",
+    "parameter_arguments",
     "with_overrides",
 ]
 
@@ -205,10 +206,20 @@ def _parser_for(annotation: Any) -> Any:
     return str
 
 
-def add_arguments(parser: argparse.ArgumentParser, config: Config, prefix: str = "") -> None:
-    """Add one ``--dotted.key`` flag per leaf setting of `config` (default: unchanged)."""
+def add_arguments(
+    parser: argparse.ArgumentParser,
+    config: Config,
+    prefix: str = "",
+    skip: tuple[str, ...] = (),
+) -> None:
+    """Add one ``--dotted.key`` flag per leaf setting of `config` (default: unchanged).
+
+    `skip`: dotted keys (or key prefixes ending in ".") that get no flag.
+    """
     group = parser.add_argument_group(f"{prefix or 'settings'} (from the configuration)")
     for info in fields(config):
+        if any(info.name == s or (s.endswith(".") and info.name.startswith(s)) for s in skip):
+            continue
         group.add_argument(
             f"--{prefix}{info.name}",
             dest=f"cfg:{prefix}{info.name}",
@@ -227,3 +238,30 @@ def overrides_from_arguments(namespace: argparse.Namespace, prefix: str = "") ->
         for key, value in vars(namespace).items()
         if key.startswith(head) and value is not None
     }
+
+
+def _yaml_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        text = repr(value)  # exact; YAML 1.1 reads 1e-05 as a string, 1.0e-05 as a float
+        mantissa, _, exponent = text.partition("e")
+        if exponent and "." not in mantissa:
+            text = f"{mantissa}.0e{exponent}"
+        return text
+    if isinstance(value, tuple):  # of scalars: a YAML flow sequence
+        return "[" + ", ".join(_yaml_text(v) for v in value) + "]"
+    return str(value)
+
+
+def parameter_arguments(overrides: Mapping[str, Any], prefix: str = "") -> list[str]:
+    """ROS arguments ``-p PREFIX.KEY:=VALUE`` for dotted-key `overrides`.
+
+    A node's generated parameters (`swarm_contracts.ros.params.configure`)
+    read them back as the same values: how a launcher hands the settings it
+    was given to the nodes it starts (without importing rclpy itself).
+    """
+    out: list[str] = []
+    for key, value in overrides.items():
+        out += ["-p", f"{prefix}{key}:={_yaml_text(value)}"]
+    return out

@@ -8,13 +8,21 @@ only in keys ending in ``_deg``; everything else is SI.
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
 from pydantic_core import InitErrorDetails
 
-from swarm_contracts.configio import Config, load, packaged_config
+from swarm_contracts.configio import (
+    Config,
+    ConfigError,
+    add_arguments,
+    load,
+    overrides_from_arguments,
+    packaged_config,
+)
 
 from . import registry
 
@@ -28,8 +36,10 @@ __all__ = [
     "RewardConfig",
     "RobotConfig",
     "UCBConfig",
+    "add_robot_arguments",
     "default_config_path",
     "load_robot_config",
+    "robot_overrides",
 ]
 
 
@@ -228,3 +238,30 @@ def default_config_path() -> Path:
 def load_robot_config(path: str | Path | None = None) -> RobotConfig:
     """Load a `RobotConfig` from `path` (default: `default_config_path`)."""
     return load(RobotConfig, default_config_path() if path is None else path)
+
+
+SHORTCUTS = {"method": "method.name", "reward": "reward.kind", "arithmetic": "ucb.arithmetic"}
+"""The named flags of the controller and the launcher -> the robot setting each sets."""
+
+
+def add_robot_arguments(parser: argparse.ArgumentParser) -> None:
+    """A ``--robot.KEY`` flag per robot setting, generated from the configuration tree."""
+    add_arguments(parser, load_robot_config(), "robot.")
+
+
+def robot_overrides(namespace: argparse.Namespace) -> dict[str, Any]:
+    """The robot settings given on the command line: ``--robot.KEY`` flags and `SHORTCUTS`.
+
+    A shortcut and the ``--robot.KEY`` flag it stands for that disagree are an error.
+    """
+    given = overrides_from_arguments(namespace, "robot.")
+    for flag, key in SHORTCUTS.items():
+        value = getattr(namespace, flag, None)
+        if value is None:
+            continue
+        if key in given and given[key] != value:
+            raise ConfigError(
+                f"--{flag} {value} and --robot.{key} {given[key]} disagree; give one of them"
+            )
+        given[key] = value
+    return given

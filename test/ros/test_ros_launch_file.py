@@ -122,6 +122,14 @@ def test_every_launcher_option_is_a_launch_argument_with_its_default(
     monkeypatch.chdir(tmp_path)
     swarm = _launcher()
     launcher = vars(swarm._parser().parse_args(["--out", "x"]))
+    # the generated --robot.KEY / --world.KEY flags are node parameters: the launch
+    # file takes them through params_file
+    generated = {name for name in launcher if name.startswith("cfg:")}
+    assert "cfg:robot.ucb.exploration" in generated and "cfg:world.pucks.count" in generated
+    launcher = {k: v for k, v in launcher.items() if k not in generated}
+    # --method left out is modular, as the launch file's default
+    assert launcher["method"] is None
+    launcher["method"] = "modular"
     defaults, nodes = _nodes(_load(monkeypatch))
     options = {RENAMED.get(k, k) for k in launcher} - NOT_MAPPED
     assert set(defaults) == options | {"params_file"}

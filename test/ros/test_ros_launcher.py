@@ -66,3 +66,82 @@ def test_bag_time_and_standard_topics_reach_the_recorder_and_the_arena() -> None
     plan = _plan("--robots", "2", "--bag-time", "receive", "--no-standard")
     assert plan["recorder"][-2:] == ["--log-time", "receive"]
     assert "arena.standard_topics:=false" in plan["arena"]
+
+
+def _after_ros_args(command: list[str]) -> list[str]:
+    return command[command.index("--ros-args") + 1 :] if "--ros-args" in command else []
+
+
+def test_generated_setting_flags_reach_the_nodes_as_their_parameters() -> None:
+    plan = _plan(
+        "--robots", "2", "--robot.ucb.exploration", "0.00001", "--robot.r_learning.myopic",
+        "true", "--world.pucks.count", "7", "--world.physics.push", "false",
+    )  # fmt: skip
+    for name in ("controller_0", "controller_1"):
+        params = _after_ros_args(plan[name])
+        assert params == [
+            "-p",
+            "robot.ucb.exploration:=1.0e-05",
+            "-p",
+            "robot.r_learning.myopic:=true",
+        ]
+    arena = _after_ros_args(plan["arena"])
+    assert arena[-4:] == ["-p", "world.physics.push:=false", "-p", "world.pucks.count:=7"]
+
+
+def test_a_setting_flag_for_a_shortcut_travels_as_the_shortcut() -> None:
+    plan = _plan("--robots", "1", "--robot.method.name", "r_learning", "--robot.reward.kind", "ei")
+    command = plan["controller_0"]
+    assert command[command.index("--method") + 1] == "r_learning"
+    assert command[command.index("--reward") + 1] == "ei"
+    assert "--ros-args" not in command
+    assert _plan("--robots", "1")["controller_0"][-4:-2] != ["--ros-args"]  # nothing given
+    default = _plan("--robots", "1")["controller_0"]
+    assert default[default.index("--method") + 1] == "modular"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--reward", "omega", "--robot.reward.kind", "delta"), "disagree"),
+        (("--robot.reward.kind", "delt"), "robot.reward.kind"),
+        (("--robot.ucb.exploration", "-1"), "robot.ucb.exploration"),
+        (("--world.pucks.count", "-3"), "world.pucks.count"),
+        (("--world.robot.radius", "abc"), "world.robot.radius"),
+    ],
+)
+def test_refuses_bad_settings_before_starting_anything(
+    tmp_path: Path, args: tuple[str, ...], message: str
+) -> None:
+    out = tmp_path / "run"
+    done = _launcher("--robots", "2", *args, "--out", str(out))
+    assert done.returncode == 2 and message in done.stderr, done.stderr
+    assert not (out / "logs").exists()  # no process was started
+
+
+def _skipped(key: str) -> bool:
+    from sim_world.config import WORLD_FLAGS_SKIP
+
+    return any(key == s or (s.endswith(".") and key.startswith(s)) for s in WORLD_FLAGS_SKIP)
+
+
+def test_parameter_text_reads_back_as_the_same_values() -> None:
+    """What the launcher writes after ``-p key:=`` is read (YAML 1.1) as the setting's value."""
+    import yaml
+
+    from sim_world.config import load_world_config
+    from swarm_contracts.configio import fields, parameter_arguments
+    from swarm_rl.config import load_robot_config
+
+    samples = {"a": 1e-05, "b": 2.5e20, "c": 0.1, "d": True, "e": 7, "f": "omega", "g": (1.5, 2.0)}
+    for config in (load_robot_config(), load_world_config()):
+        samples.update({i.name: i.default for i in fields(config) if not _skipped(i.name)})
+    assert "physics.push" in samples and "ucb.exploration" in samples
+    args = parameter_arguments(samples)
+    for flag, assignment in zip(args[::2], args[1::2], strict=True):
+        key, _, text = assignment.partition(":=")
+        value = samples[key]
+        read = yaml.safe_load(text)
+        if isinstance(value, tuple):
+            value = list(value)
+        assert flag == "-p" and read == value and type(read) is type(value), (key, text)
