@@ -33,9 +33,9 @@ __all__ = [
     "SECTORS",
     "ArenaConfig",
     "BaseConfig",
+    "BodyConfig",
     "PhysicsConfig",
     "PucksConfig",
-    "RobotConfig",
     "SensorConfig",
     "WorldConfig",
     "WorldFile",
@@ -103,7 +103,7 @@ class PhysicsConfig(Config):
     two bodies overlap by more than this, m (a jammed crowd resists a push)."""
 
 
-class RobotConfig(Config):
+class BodyConfig(Config):
     """Krembot body and drive limits."""
 
     radius: Positive = 0.0325
@@ -173,7 +173,7 @@ class WorldSettings(Config):
     start_clearance: NonNegative = 0.005
     """Minimum gap between robots' bodies, and to walls, at the start, m."""
     physics: PhysicsConfig = PhysicsConfig()
-    robot: RobotConfig = RobotConfig()
+    robot: BodyConfig = BodyConfig()
     sensor: SensorConfig = SensorConfig()
     pucks: PucksConfig = PucksConfig()
 
@@ -200,7 +200,7 @@ class WorldConfig(Config):
     start_clearance: NonNegative = 0.005
     """Minimum gap between robots' bodies, and to walls, at the start, m."""
     physics: PhysicsConfig = PhysicsConfig()
-    robot: RobotConfig = RobotConfig()
+    robot: BodyConfig = BodyConfig()
     sensor: SensorConfig = SensorConfig()
     pucks: PucksConfig = PucksConfig()
 

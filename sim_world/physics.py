@@ -3,7 +3,7 @@
 Robots are dynamic frictionless discs; the walls are four thick static boxes
 just outside the arena (thick, so no robot can tunnel through). State goes
 in and out through `pymunk.batch` in Chipmunk's body order, which is the
-order robots were added followed by the space's static body; `Arena` checks
+order robots were added followed by the space's static body; `ArenaSpace` checks
 that order when it is built. Pucks are not bodies (robots drive over them).
 
 Drive model: at the start of each tick the robot's velocity is set (by
@@ -22,7 +22,7 @@ import pymunk.batch as pb
 
 from sim_world.config import WorldConfig
 
-__all__ = ["SPARE_ROWS", "Arena"]
+__all__ = ["SPARE_ROWS", "ArenaSpace"]
 
 _POSE = pb.BodyFields.ANGLE | pb.BodyFields.POSITION
 _DRIVE = pb.BodyFields.VELOCITY | pb.BodyFields.ANGULAR_VELOCITY
@@ -47,7 +47,7 @@ def _check_layouts() -> None:
 _check_layouts()
 
 
-class Arena:
+class ArenaSpace:
     """The physics of one world with `poses.shape[0]` robots at `poses` (x, y, theta)."""
 
     def __init__(
@@ -112,7 +112,7 @@ class Arena:
         same velocities continues bit-identically. `drive` and `pose_rows` as in
         the constructor.
         """
-        copy = object.__new__(Arena)
+        copy = object.__new__(ArenaSpace)
         copy.robots, copy.substep, copy.substeps = self.robots, self.substep, self.substeps
         copy.space = self.space.copy()
         robots = [b for b in copy.space.bodies if b.body_type == pymunk.Body.DYNAMIC]
@@ -125,7 +125,7 @@ class Arena:
             return np.zeros((rows, 3))
         ok = given.shape == (rows, 3) and given.dtype == np.float64
         if not ok or not given.flags.c_contiguous:
-            raise ValueError(f"Arena buffers must be C-contiguous float64 ({rows}, 3)")
+            raise ValueError(f"ArenaSpace buffers must be C-contiguous float64 ({rows}, 3)")
         given[:] = 0.0
         return given
 
@@ -174,7 +174,7 @@ class Arena:
 
 
 class _FastIO:
-    """The same tick as `Arena.step`'s public-API path, without its per-call overhead.
+    """The same tick as `ArenaSpace.step`'s public-API path, without its per-call overhead.
 
     `pymunk.batch` and `Space.step` rebuild their C arguments on every call;
     with 20 worlds of 3 substeps that is a good part of a tick. This calls

@@ -37,7 +37,7 @@ import numpy as np
 
 from sim_world.config import WorldConfig
 from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach, sincos
-from sim_world.physics import SPARE_ROWS, Arena
+from sim_world.physics import SPARE_ROWS, ArenaSpace
 from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
 from sim_world.sensing import SensorModel, wrap_angle
 from swarm_contracts.seeding import world_rng
@@ -82,7 +82,7 @@ class WorldBatch:
         self._max_angular = config.robot.max_angular
         self._centres = config.arena.base_centres()
         self._radii2 = config.arena.base_radii() ** 2
-        self._arenas: list[Arena] = []
+        self._arenas: list[ArenaSpace] = []
         self.tick = -1
         threads = min(config.physics.threads, worlds)
         self._pool = ThreadPoolExecutor(threads) if threads > 1 else None
@@ -168,7 +168,7 @@ class WorldBatch:
                 for j in range(cfg.pucks.count):
                     spot = free_puck_spot(cfg, rng, self._pucks[w, :j], poses[rows, :2])
                     self._pucks[w, j] = spot
-            self._arenas.append(Arena(cfg, poses[rows], self._drives[w], self._poses[w]))
+            self._arenas.append(ArenaSpace(cfg, poses[rows], self._drives[w], self._poses[w]))
         self._xy = poses[:, :2].copy()
         self._theta = poses[:, 2].copy()
         self._carrying = np.zeros(self.rows, dtype=bool)
@@ -183,7 +183,7 @@ class WorldBatch:
     def clone(self, worlds: Sequence[int] | None = None) -> WorldBatch:
         """An independent copy of worlds `worlds` (default: all), as they are now.
 
-        Each world's physics is copied whole (`Arena.clone`), with its random
+        Each world's physics is copied whole (`ArenaSpace.clone`), with its random
         stream, pucks, carried pucks, LEDs and counts, so the copy driven by the
         same commands continues bit-identically to the original. The copy's
         worlds are numbered 0..k-1 in the order given; `observe()` gives its

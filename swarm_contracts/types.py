@@ -86,7 +86,7 @@ class Observation:
 class Command:
     """What every robot asks of its motors and LEDs for the next tick (B rows).
 
-    The world clamps speeds to the robot's limits (`RobotConfig`).
+    The world clamps speeds to the robot's limits (`sim_world.config.BodyConfig`).
     """
 
     linear: np.ndarray

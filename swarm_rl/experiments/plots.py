@@ -25,7 +25,7 @@ from swarm_rl.experiments.analysis import (
     line_rows,
     mean_curve,
 )
-from swarm_rl.experiments.memory import memory_rows
+from swarm_rl.experiments.memory_table import memory_rows
 from swarm_rl.experiments.schema import Comparison, Experiment, Reading
 from swarm_rl.experiments.stats import paired_interval
 from swarm_rl.experiments.sweep import lines_of

@@ -26,7 +26,7 @@ from swarm_rl.experiments.analysis import (
     mean_curve,
 )
 from swarm_rl.experiments.claims import ALPHA, MARGIN, ClaimResult
-from swarm_rl.experiments.memory import ROBOT_RAM_BYTES, memory_rows
+from swarm_rl.experiments.memory_table import ROBOT_RAM_BYTES, memory_rows
 from swarm_rl.experiments.plots import suffix
 from swarm_rl.experiments.schema import Experiment, Reading
 from swarm_rl.experiments.sections import (

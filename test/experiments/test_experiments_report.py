@@ -225,7 +225,7 @@ def test_results_made_before_the_fresh_control_say_so(experiment, tmp_path: Path
 
 
 def test_the_memory_table_matches_measured_bytes_to_the_variant_that_ran() -> None:
-    from swarm_rl.experiments.memory import _measured
+    from swarm_rl.experiments.memory_table import _measured
 
     rows = {
         "a": {"method": "modular", "robot": "{}", "learner_bytes": 2088},
