@@ -2,10 +2,7 @@
 
 from __future__ import annotations
 
-import functools
 import math
-import time
-import types
 
 import numpy as np
 import pytest
@@ -178,35 +175,6 @@ def test_two_writers_at_once_are_a_duplicate_and_a_later_writer_takes_over() -> 
     clean.begin(1, now=3.0)
     clean.offer(0, _msg(0, 1, 0.2), 3.0, writer=b"new")
     assert clean.duplicated == set() and clean.take(3.0)[0][0] == 0.2
-
-
-class _QueuedExecutor:
-    """Stands in for the arena's executor: each spin_once hands over one queued command."""
-
-    def __init__(self, collector: CommandCollector, queued: list[tuple[int, RobotCommand]]):
-        self.collector, self.queued = collector, queued
-
-    def spin_once(self, timeout_sec: float) -> None:
-        if self.queued:
-            robot, msg = self.queued.pop(0)
-            self.collector.offer(robot, msg, time.monotonic())
-
-
-def test_answers_queued_while_the_arena_was_held_up_are_no_timeout() -> None:
-    # The arena itself stalled past the deadline (a blocked publish, a busy
-    # machine) while every answer sat in its queue: nobody is late.
-    from sim_world.ros.arena import ArenaNode
-    from swarm_contracts.ros.runtime import StopFlag
-
-    c = CommandCollector(3, LIMITS, timeout=1.0, resend=0.5)
-    c.begin(7, now=time.monotonic() - 5.0)
-    executor = _QueuedExecutor(c, [(i, _msg(i, 7, 0.05 * (i + 1))) for i in range(3)])
-    arena = types.SimpleNamespace(collector=c, obs_pubs=[], drain=None)
-    arena.drain = functools.partial(ArenaNode.drain, arena)
-    ArenaNode.collect(arena, executor, StopFlag(), None)
-    linear, _, _ = c.take(time.monotonic())
-    np.testing.assert_allclose(linear, [0.05, 0.1, 0.15])
-    assert c.counts == {} and c.absent() == []
 
 
 def test_a_cmd_vel_twist_drives_a_realtime_robot_while_fresh_then_the_controller_again() -> None:

@@ -5,14 +5,16 @@
 Every world setting is a read-only ROS parameter ``world.<key>`` and every
 setting of the node a parameter ``arena.<key>`` (generated from the
 configuration classes by `swarm_contracts.ros.params`); set them with ``-p`` or a
-``--params-file``. Topics, QoS and the lockstep protocol: docs/ros.md and
-`sim_world.ros.lockstep`.
+``--params-file``. Topics, QoS and the lockstep protocol: docs/ros.md,
+`sim_world.ros.lockstep` (the rules per robot) and `sim_world.ros.lockstep_run`
+(the run loop, a plain object this node drives).
 
 Per tick k the node publishes, in this order: ``/clock`` (time k * dt), every
 robot's observation, then waits for the commands (lockstep) or for the next
 tick of the wall clock (realtime); it steps the world and publishes
 ``/world/events`` for tick k; ``/world/markers`` and ``/world/status`` at
-their slower periods.
+their slower periods. What happens when is `LockstepRun`'s decision; the node
+owns the rclpy objects, forwards the commands and publishes what it is asked.
 """
 
 from __future__ import annotations
@@ -24,7 +26,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from geometry_msgs.msg import Twist
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
@@ -42,32 +43,29 @@ from sim_world.ros.conversions import (
 )
 from sim_world.ros.conversions import observation_message as to_message
 from sim_world.ros.handshake import ArenaHandshake, StartupError
-from sim_world.ros.lockstep import CommandCollector
+from sim_world.ros.lockstep_run import DUPLICATED, RECORDER_LOST, LockstepRun, SteppedTick
 from sim_world.ros.markers import ArenaMarkers
 from sim_world.ros.standard import StandardTopics
 from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
 from swarm_contracts.ros.settings import ArenaNodeConfig, load_ros_config
 from swarm_contracts.ros.stamps import stamp
-from swarm_contracts.types import Command
 
 log = logging.getLogger("arena")
-DUPLICATED = "duplicate controller"  # the stop reason when a robot has two controllers
-RECORDER_LOST = "recorder lost"  # the stop reason when a recorder died during the run
-RECORDER_LOST_STATUS = 3  # the arena's exit status then
-NO_SENDER = "no_sender"  # a command with sender 0: dropped, counted
-REFUSED = "refused_sender"  # a command from a sender whose announcement was refused
+RECORDER_LOST_STATUS = 3  # the arena's exit status when a recorder died during the run
 
 __all__ = ["ArenaNode", "StartupError", "main"]
 
 
 class ArenaNode(Node):
-    """Publishes observations, takes commands, steps the world; see the module docstring.
+    """The rclpy side of the arena: publishers, subscriptions, the handshake.
 
     `config` (the world) and `settings` (the node) are the defaults of the
     ``world.*`` and ``arena.*`` parameters, `robots` and `seed` those of
     ``robots`` and ``seed``; the node builds its `sim_world.World` from the
-    effective values.
+    effective values. The run itself is `lockstep` (a
+    `sim_world.ros.lockstep_run.LockstepRun`), which this node serves as its
+    transport: it forwards the commands to it and publishes what it asks.
     """
 
     def __init__(self, config: WorldConfig, settings: ArenaNodeConfig, robots: int, seed: int):
@@ -82,14 +80,6 @@ class ArenaNode(Node):
         self.world = build_world(config, self.robots)
         robots = self.robots
         self.geometry = ScanGeometry(config.sensor.range_min, config.sensor.range_max)
-        limits = CommandLimits(config.robot.max_linear, config.robot.max_angular)
-        self.collector = CommandCollector(
-            robots,
-            limits,
-            timeout=settings.command_timeout,
-            resend=settings.resend_period,
-            realtime=settings.mode == "realtime",
-        )
         self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.CLOCK_QOS)
         self.events_pub = self.create_publisher(WorldEvents, topics.EVENTS, topics.LOCKSTEP)
         self.markers_pub = self.create_publisher(MarkerArray, topics.MARKERS, topics.LATCHED)
@@ -119,179 +109,78 @@ class ArenaNode(Node):
                 for i in range(robots)
             ]
         self.handshake = ArenaHandshake(self, settings.recorders)
-        self.delivered_total = 0
-        self.ticks = 0
         # One message per robot, refilled every tick (publish copies it out).
         self.messages = [empty_observation(i, self.geometry) for i in range(robots)]
         self.markers = ArenaMarkers(self.config, robots)
-        self.next_markers = 0.0
-        self.next_status = 0.0
-        self.next_progress = 0.0
-        self.started = time.monotonic()
+        self.spinner: Any = None  # the executor `run` spins
+        self.lockstep = LockstepRun(
+            self.world, settings, self, robots=robots, seed=self.seed, dt=config.dt,
+            limits=CommandLimits(config.robot.max_linear, config.robot.max_angular),
+            run_id=self.handshake.run,
+        )  # fmt: skip
 
     def _on_command(self, robot: int, msg: RobotCommand) -> None:
-        if not msg.sender:  # the protocol requires it: without it duplicates go unseen
-            self.collector.count(robot, NO_SENDER)
-        elif self.handshake.refused(msg.sender):
-            self.collector.count(robot, REFUSED)
-        else:
-            self.collector.offer(robot, msg, time.monotonic(), msg.sender)
+        self.lockstep.offer(robot, msg, self.handshake.refused(msg.sender))
 
     def _on_twist(self, robot: int, msg: Twist) -> None:
-        self.collector.offer_twist(robot, msg.linear.x, msg.angular.z, time.monotonic())
+        self.lockstep.offer_twist(robot, msg.linear.x, msg.angular.z)
 
-    # ---- start-up --------------------------------------------------------------
-    def wait_for_controllers(self, executor: Any, stop: runtime.StopFlag) -> None:
-        """Spin until every controller (and recorder) announced itself and is matched.
+    # ---- the run ---------------------------------------------------------------
+    def run(self, executor: Any, stop: runtime.StopFlag) -> dict[str, Any]:
+        """Wait for the controllers (`sim_world.ros.handshake`), then run until `stop`.
 
-        StartupError on a refused announcement or after arena.startup_timeout;
-        see `sim_world.ros.handshake`.
+        StartupError on a refused announcement or after arena.startup_timeout.
+        Returns the run's summary (`LockstepRun.run`).
         """
+        self.spinner = executor
         self.handshake.wait(executor, stop, self.settings.startup_timeout)
+        return self.lockstep.run(stop)
 
-    # ---- ticking ---------------------------------------------------------------
-    def publish_observation(self, observation: Any) -> None:
+    # ---- the transport of `lockstep` (sim_world.ros.lockstep_run.Transport) ----
+    def now(self) -> float:
+        """Wall time, s (monotonic)."""
+        return time.monotonic()
+
+    def spin(self, timeout: float) -> None:
+        """Handle at most one callback, waiting at most `timeout` s."""
+        self.spinner.spin_once(timeout_sec=timeout)
+
+    def publish_observations(self, observation: Any) -> None:
         """Publish /clock and every robot's observation of `observation`'s tick."""
         clock = Clock()
         clock.clock = stamp(float(observation.time))
         self.clock_pub.publish(clock)
         for i, (pub, msg) in enumerate(zip(self.obs_pubs, self.messages, strict=True)):
             pub.publish(to_message(observation, i, i, self.geometry, msg))
-        self.collector.begin(int(observation.tick), time.monotonic())
 
-    def collect(self, executor: Any, stop: runtime.StopFlag, tick_end: float | None) -> None:
-        """Spin until the commands of the current tick are in (or, realtime, until `tick_end`)."""
-        while not stop:
-            now = time.monotonic()
-            if tick_end is not None:
-                if now >= tick_end:
-                    return
-                executor.spin_once(timeout_sec=tick_end - now)
-                continue
-            if self.collector.ready(now):
-                if self.collector.awaiting():
-                    # Time is up, but the arena may itself have been held up
-                    # (a publish that blocked, a busy machine): answers already
-                    # queued for it came in time and are no timeout.
-                    self.drain(executor)
-                if self.collector.absent():
-                    # Nobody to wait for means no spin below: take in what absent
-                    # robots sent, or a swarm whose every controller once stalled
-                    # would never hear them again.
-                    executor.spin_once(timeout_sec=0.0)
-                return
-            for robot in self.collector.to_resend(now):
-                self.obs_pubs[robot].publish(self.messages[robot])
-            executor.spin_once(timeout_sec=max(self.collector.next_deadline(now), 1e-3))
+    def resend(self, robot: int) -> None:
+        """Publish robot `robot`'s observation of the current tick again."""
+        self.obs_pubs[robot].publish(self.messages[robot])
 
-    def drain(self, executor: Any) -> None:
-        """Take in the commands already queued, until none is awaited (a bounded number)."""
-        for _ in range(2 * self.collector.robots + 2):
-            if not self.collector.awaiting():
-                return
-            executor.spin_once(timeout_sec=0.0)
+    def publish_standard(self, observation: Any) -> None:
+        """The standard topics of `observation`'s tick (when they are on)."""
+        if self.standard is not None:
+            self.standard.publish(observation)
 
-    def advance(self, observation: Any) -> tuple[Any, Any]:
-        """Step the world with the tick's commands.
+    def publish_events(self, stepped: SteppedTick) -> None:
+        """/world/events of a stepped tick."""
+        msg = events_message(stepped.events, stepped.tick, stepped.end, stepped.delivered_total)
+        self.events_pub.publish(msg)
 
-        Returns the new observation and the tick's events; `report` publishes
-        them later, after the next observations went out, so that the
-        controllers compute while the arena writes its reports.
-        """
-        linear, angular, led = self.collector.take(time.monotonic())
-        new, events = self.world.step(Command(linear, angular, led))
-        self.delivered_total += int(np.count_nonzero(events.delivered))
-        self.ticks += 1
-        return new, (int(observation.tick), events, new, led, self.delivered_total)
+    def publish_markers(self, stepped: SteppedTick) -> None:
+        """/world/markers after a stepped tick."""
+        pose, pucks = stepped.observation.pose, self.world.pucks
+        self.markers_pub.publish(self.markers.update(stepped.end, pose, stepped.led, pucks))
 
-    def report(self, pending: tuple[Any, ...] | None) -> None:
-        """Publish a stepped tick's events, and markers and status when they are due."""
-        if pending is None:
-            return
-        tick, events, new, led, delivered = pending
-        end = float(new.time)
-        self.events_pub.publish(events_message(events, tick, end, delivered))
-        if end >= self.next_markers:
-            self.next_markers = end + self.settings.marker_period
-            self.markers_pub.publish(self.markers.update(end, new.pose, led, self.world.pucks))
-        if end >= self.next_progress:
-            self.log_progress(end)
-        if end >= self.next_status:
-            self.next_status = end + self.settings.status_period
-            self.publish_status(end, final=False)
-
-    def log_progress(self, end: float) -> None:
-        """Log how far the run is (every tenth of the duration, or every simulated minute)."""
-        duration = self.settings.duration
-        self.next_progress = end + (duration / 10 if duration else 60.0)
-        rate = self.ticks / max(time.monotonic() - self.started, 1e-9) * self.config.dt
-        of = f" of {duration:g}" if duration else ""
-        log.info("t = %.0f%s s simulated (%.1fx real time), %d pucks delivered%s", end, of,
-                 rate, self.delivered_total, f", absent: {self.collector.absent()}"
-                 if self.collector.absent() else "")  # fmt: skip
-
-    def status(self, sim_time: float) -> dict[str, Any]:
-        """Counters of the run so far, as published on /world/status."""
-        return {
-            "time": sim_time,
-            "ticks": self.ticks,
-            "robots": self.robots,
-            "mode": self.settings.mode,
-            "delivered_total": self.delivered_total,
-            "absent": self.collector.absent(),
-            "faults": self.collector.totals(),
-            "faults_per_robot": self.collector.per_robot(),
-            "duplicated": sorted(self.collector.duplicated),
-            "run": f"{self.handshake.run:016x}",
-        }
-
-    def publish_status(self, sim_time: float, final: bool) -> None:
-        """Publish the counters on /world/status (JSON) and /diagnostics (`final`: the last)."""
-        status = self.status(sim_time) | {"final": final}
+    def publish_status(self, status: dict[str, Any], sim_time: float) -> None:
+        """The counters on /world/status (JSON) and /diagnostics."""
         self.status_pub.publish(String(data=json.dumps(status, sort_keys=True)))
         if self.standard is not None:
             self.standard.publish_diagnostics(status, sim_time)
 
-    def run(self, executor: Any, stop: runtime.StopFlag) -> dict[str, Any]:
-        """Reset the world with the seed and tick until `stop` or the configured duration."""
-        self.wait_for_controllers(executor, stop)
-        observation, _ = self.world.reset(seed=self.seed)
-        if self.settings.wait_for_controllers:
-            log.info("all %d controllers announced and matched; running (%s)", self.robots,
-                     self.settings.mode)  # fmt: skip
-        else:
-            log.info("running (%s) without waiting for controllers (arena.wait_for_controllers "
-                     "is false)", self.settings.mode)  # fmt: skip
-        realtime = self.settings.mode == "realtime"
-        period, started = self.config.dt, time.monotonic()
-        self.started = started
-        self.next_progress = (self.settings.duration or 600.0) / 10
-        duration = self.settings.duration
-        pending = None
-        while not stop:
-            if duration and float(observation.time) >= duration - 1e-9:
-                stop.set("duration reached")
-                break
-            self.publish_observation(observation)
-            self.report(pending)  # the previous tick's, while the robots think
-            pending = None
-            if self.standard is not None:
-                self.standard.publish(observation)
-            tick_end = started + (self.ticks + 1) * period if realtime else None
-            self.collect(executor, stop, tick_end)
-            if self.collector.duplicated:
-                stop.set(DUPLICATED)
-            if lost := self.handshake.recorder_lost(time.monotonic()):
-                log.error("%s", lost)
-                stop.set(RECORDER_LOST)
-            if stop:
-                break
-            observation, pending = self.advance(observation)
-        self.report(pending)
-        self.publish_status(float(observation.time), final=True)
-        summary = self.status(float(observation.time)) | {"stopped": stop.reason}
-        summary["wall_seconds"] = time.monotonic() - started
-        return summary
+    def recorder_lost(self, now: float) -> str:
+        """A one-line reason when a recorder the run needs has died ('' otherwise)."""
+        return self.handshake.recorder_lost(now)
 
 
 def _ranges(ids: list[int]) -> str:
