@@ -233,7 +233,11 @@ def run(options: argparse.Namespace) -> int:
             signals.watch(name)
         signals.stop.wait()
     finally:
-        group.stop_all(GRACE)
+        # A process that refused its input stops a run that never started, often
+        # while the others are still importing: SIGTERM, which ends a Python
+        # process without a KeyboardInterrupt traceback before its handlers are
+        # installed and stops it cleanly (like SIGINT) after.
+        group.stop_all(GRACE, signum=signal.SIGTERM if signals.refused else signal.SIGINT)
     print(f"[swarm] all processes stopped after {time.monotonic() - started:.1f} s wall time")
     for name, rc in group.exit_codes().items():
         if rc not in (0, None):

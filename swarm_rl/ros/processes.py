@@ -123,30 +123,33 @@ class Group:
         """Wait for process `name` to exit (at most `timeout` s); its exit code."""
         return self.procs[name].wait(timeout=timeout)
 
-    def stop_all(self, grace: float, last: tuple[str, ...] = ("recorder",)) -> None:
-        """SIGINT every running process, those named in `last` once the others are gone.
+    def stop_all(
+        self, grace: float, last: tuple[str, ...] = ("recorder",), signum: int = signal.SIGINT
+    ) -> None:
+        """SIGINT (or `signum`) every running process, those in `last` once the others are gone.
 
-        A process still running `grace` s after its SIGINT gets SIGKILL. The
+        A process still running `grace` s after its signal gets SIGKILL. The
         recorder goes last so that the bag holds everything the others sent.
         """
         first = [name for name in self.procs if name not in last]
-        self._stop([name for name in first if name == "arena"], grace)
-        self._stop(first, grace)
-        self._stop([name for name in last if name in self.procs], grace)
+        self._stop([name for name in first if name == "arena"], grace, signum)
+        self._stop(first, grace, signum)
+        self._stop([name for name in last if name in self.procs], grace, signum)
         for thread in self._threads:
             thread.join(timeout=1.0)
 
-    def _stop(self, names: list[str], grace: float) -> None:
+    def _stop(self, names: list[str], grace: float, signum: int) -> None:
         for name in names:
             if self.procs[name].poll() is None:
-                self.procs[name].send_signal(signal.SIGINT)
+                self.procs[name].send_signal(signum)
         deadline = time.monotonic() + grace
         for name in names:
             proc = self.procs[name]
             try:
                 proc.wait(timeout=max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
-                print(f"[swarm] {name} ignored SIGINT for {grace:g} s: killing it", flush=True)
+                what = signal.Signals(signum).name
+                print(f"[swarm] {name} ignored {what} for {grace:g} s: killing it", flush=True)
                 proc.kill()
                 proc.wait()
 
