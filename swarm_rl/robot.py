@@ -94,7 +94,9 @@ class RobotBatch:
 
     Args:
         config: the robot settings (method, reward, learner parameters).
-        geometry: the arena's side and bases.
+        geometry: the arena's side and bases; None until it is known (a ROS
+            controller learns it from the arena's announcement and sets
+            `geometry` before the first `act`, which refuses to run without it).
         seeds: (B,) root seed of each row's world.
         robot_ids: (B,) each row's robot index in its world (its stream is
             ``swarm_contracts.seeding.robot_stream(seed, id)``).
@@ -104,7 +106,7 @@ class RobotBatch:
     def __init__(
         self,
         config: RobotConfig,
-        geometry: ArenaGeometry,
+        geometry: ArenaGeometry | None,
         seeds: np.ndarray,
         robot_ids: np.ndarray,
         *,
@@ -232,6 +234,8 @@ class RobotBatch:
 
     def act(self, obs: object) -> Command:
         """One control tick: the command (B rows) answering `obs` (an `Observation`)."""
+        if self.geometry is None:
+            raise ValueError("robot batch: the arena geometry is not known yet (set `geometry`)")
         tick, ranges, kinds, pose, carrying = self._check(obs)
         u = self.streams.next()
         theta = pose[:, 2]

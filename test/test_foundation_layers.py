@@ -26,13 +26,13 @@ ROBOT_HARNESSES = ("swarm_rl/ros/", "swarm_rl/experiments/", "swarm_rl/envs/", "
 """Parts of `swarm_rl` that run the world next to the robots; the rest is the robot core."""
 
 ALLOWED: dict[tuple[str, str], str] = {
-    ("swarm_rl/ros/", "sim_world.config"): (
-        "the controller reads the arena geometry and dt from world.yaml, until the "
-        "geometry reaches the robot through the handshake (issue 14, one key per quantity)"
+    ("swarm_rl/ros/controller.py", "sim_world.config"): (
+        "at start-up, before any arena is heard, the controller checks that its robot ids "
+        "fit the arena its --arena names (a typo stops it at once, exit 2); the dt and the "
+        "geometry the robot uses come from the arena's announcement (issue 14)"
     ),
-    ("swarm_rl/ros/", "sim_world.placement"): (
-        "the controller checks that its robots fit the arena of world.yaml, until the "
-        "geometry reaches the robot through the handshake (issue 14, one key per quantity)"
+    ("swarm_rl/ros/controller.py", "sim_world.capacity"): (
+        "the same start-up check of the robot ids (`check_fits`, no compiled kernel)"
     ),
     ("swarm_rl/fixedpoint/trace.py", "sim_world"): (
         "a harness like experiments/: it runs the in-process world to record the firmware "
@@ -177,9 +177,27 @@ def test_the_check_lets_the_named_exceptions_through(tmp_path: Path) -> None:
     path = tmp_path / "swarm_rl" / "ros" / "controller.py"
     path.parent.mkdir(parents=True)
     path.write_text(
-        "from sim_world.config import load_world_config\nfrom sim_world import placement\n"
+        "from sim_world.config import load_world_config\nfrom sim_world import capacity\n"
     )
     assert violations(tmp_path) == []
+    # only there, and only those: the rest of the controller side takes the arena's word
+    (path.parent / "hosted.py").write_text("from sim_world.config import WorldConfig\n")
+    path.write_text("from sim_world import placement\n")
+    assert len(violations(tmp_path)) == 2
+
+
+def test_the_controller_loads_no_compiled_kernels() -> None:
+    # Its dt and arena come from the arena's announcement; its start-up check of
+    # the robot ids (sim_world.capacity) needs no numba either.
+    code = (
+        "import sys, swarm_rl.ros.controller, swarm_rl.ros.hosted\n"
+        "print(sorted({'numba', 'pymunk', 'sim_world.placement'} & set(sys.modules)))\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == "[]"
 
 
 def test_the_contracts_and_the_world_package_load_no_compiled_kernels() -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -175,6 +176,24 @@ def test_surviving_controllers_rejoin_a_restarted_arena(group: Group, tmp_path: 
     assert summary["faults"] == {}, summary
     for name in ("hosted", "c2"):
         assert "the arena restarted" in (tmp_path / f"{name}.log").read_text()
+
+
+def test_a_controller_refuses_an_arena_of_another_dt(group: Group, tmp_path: Path) -> None:
+    # One key per quantity: the dt is the arena's (world.dt, in its announcement);
+    # a robot whose control period differs says so in one line and exits 2.
+    group.start("hosted", _argv(CONTROLLER, "--robots", "0-1"))
+    group.start("arena", _argv(
+        ARENA, "--robots", "2", "--duration", "2",
+        "--ros-args", "-p", "world.dt:=0.05", "-p", "arena.startup_timeout:=15.0",
+    ))  # fmt: skip
+    assert group.wait("hosted", timeout=120) == 2
+    log = (tmp_path / "hosted.log").read_text()
+    # the first of its robots to hear the arena stops the process
+    refusals = re.findall(r"ERROR: controller: robot [01]: the arena /arena: its world.dt is "
+                          r"0.05 s, this robot's robot.foraging.control_period 0.1 s: they "
+                          r"must be equal\n", log)  # fmt: skip
+    assert refusals and "Traceback" not in log, log
+    assert group.wait("arena", timeout=120) == 2  # no controller announced itself for it
 
 
 def test_a_recorder_that_dies_stops_the_run(group: Group, tmp_path: Path) -> None:

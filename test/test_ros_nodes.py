@@ -121,6 +121,39 @@ def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
 
 
 @pytest.mark.parametrize("ros_args", [[]], indirect=True)
+def test_controllers_take_dt_and_arena_from_the_arenas_announcement(ros_args) -> None:
+    # One key per quantity (issue 14): nothing of the world comes from the
+    # controller's own world.yaml; the arena's announcement brings it.
+    import json
+
+    from swarm_msgs.msg import Announce
+
+    from swarm_rl.ros.controller import ControllerNode, _options, build
+
+    bases = [{"centre": [0.3, 0.3], "radius": 0.1}, {"centre": [0.9, 0.9], "radius": 0.2}]
+    world = configio.with_overrides(load_world_config(None, "arena1"), {"arena.bases": bases})
+    msg = Announce(role=Announce.ROLE_ARENA, run=9, node="/arena",
+                   settings=json.dumps(world.model_dump(mode="json")))  # fmt: skip
+    single = ControllerNode(2, 5, load_robot_config(), load_ros_config().controller, "arena1", "")
+    hosted = build(_options(["--robots", "0-1"])[1])
+    try:
+        assert single.dt is None and single.brain.geometry is None
+        for node in [single, *hosted]:
+            assert node.new_run(0, msg) is True and node.dt == 0.1
+        shared = hosted[0].shared
+        for brain in (single.brain, shared.brain):
+            assert brain.geometry.base_centres.tolist() == [[0.3, 0.3], [0.9, 0.9]]
+            assert brain.geometry.base_radii.tolist() == [0.1, 0.2]
+        assert shared.dt == 0.1
+        other = configio.with_overrides(world, {"dt": 0.05})
+        msg.run, msg.settings = 10, json.dumps(other.model_dump(mode="json"))
+        assert single.new_run(9, msg) is False and "its world.dt is 0.05 s" in single.refusal
+    finally:
+        for node in [single, *hosted]:
+            node.destroy_node()
+
+
+@pytest.mark.parametrize("ros_args", [[]], indirect=True)
 def test_controllers_take_no_clock_unless_asked_and_then_follow_it(ros_args) -> None:
     # A lockstep tick wakes a controller once, for its observation: no /clock
     # reader by default (issue 15). ROS's use_sim_time, when set, still works.

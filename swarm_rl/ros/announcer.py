@@ -8,12 +8,19 @@ starts when every announcement it waits for names its run
 (`sim_world.ros.handshake`). A new run id after another one means the
 arena was restarted: a controller then forgets its per-run state before it
 announces (`ControllerNode.new_run`), so it answers the new arena's tick 0.
+
+The arena's announcement carries its world settings: a controller takes
+the world's tick (``world.dt``) and the arena's geometry (``world.arena``:
+side, bases) from there (`arena_terms`), never from a world.yaml of its own,
+so each quantity has one key, the arena's.
 """
 
 from __future__ import annotations
 
+import json
 import logging
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -21,7 +28,7 @@ from swarm_msgs.msg import Announce
 
 from swarm_contracts.ros import topics
 from swarm_contracts.ros.protocol import PROTOCOL
-from swarm_rl.robot import RobotBatch
+from swarm_rl.robot import ArenaGeometry, RobotBatch
 
 log = logging.getLogger("handshake")
 
@@ -30,7 +37,8 @@ class Announcer:
     """Announcements of node `node` on `topic` (role `role`), answering the arena's run ids.
 
     `on_run(previous, msg)` is called when a new run id arrives (`previous`
-    is the old one, 0 for the first), before the announcement goes out.
+    is the old one, 0 for the first), before the announcement goes out; when
+    it returns False (the node refuses the run) nothing is announced.
     With `automatic` False nothing is announced until `announce` is called
     (the recorder announces once it records everything).
     """
@@ -38,7 +46,7 @@ class Announcer:
     def __init__(
         self, node: Any, role: int, robots: list[int], sender: int, *,
         publishes: list[str], settings: str = "",
-        on_run: Callable[[int, Announce], None] | None = None, automatic: bool = True,
+        on_run: Callable[[int, Announce], bool | None] | None = None, automatic: bool = True,
     ) -> None:  # fmt: skip
         topic, qos = (
             (topics.RECORDER_ANNOUNCE, topics.RECORDER_WRITER)
@@ -82,10 +90,45 @@ class Announcer:
             log.error("%s: the arena %s speaks handshake protocol %d, this node %d",
                       self.message.node, msg.node, msg.protocol, PROTOCOL)  # fmt: skip
         previous, self.arena = self.run, msg
-        if self.on_run is not None:
-            self.on_run(previous, msg)
+        if self.on_run is not None and self.on_run(previous, msg) is False:
+            return
         if self.automatic:
             self.announce()
+
+
+@dataclass(frozen=True)
+class ArenaTerms:
+    """What a robot takes from the arena's announcement: the world's tick and the arena."""
+
+    dt: float
+    """The world's tick (``world.dt``), s: an observation of tick k is at k * dt."""
+    geometry: ArenaGeometry
+    """The arena's side and bases (``world.arena``)."""
+
+    def period_error(self, control_period: float) -> str:
+        """Why a robot of control period `control_period` s cannot run here ('' if it can)."""
+        if abs(self.dt - control_period) <= 1e-9 * control_period:
+            return ""
+        return (f"its world.dt is {self.dt:g} s, this robot's robot.foraging.control_period "
+                f"{control_period:g} s: they must be equal")  # fmt: skip
+
+
+def arena_terms(msg: Announce) -> ArenaTerms:
+    """The dt and arena geometry in the arena's announcement `msg` (its settings, JSON).
+
+    ValueError, naming the arena, when its settings do not hold them.
+    """
+    try:
+        world = json.loads(msg.settings)
+        arena, bases = world["arena"], world["arena"]["bases"]
+        centres = np.array([base["centre"] for base in bases], dtype=float).reshape(-1, 2)
+        radii = np.array([base["radius"] for base in bases], dtype=float)
+        return ArenaTerms(float(world["dt"]), ArenaGeometry(float(arena["side"]), centres, radii))
+    except (ValueError, KeyError, TypeError) as error:
+        raise ValueError(
+            f"the arena {msg.node} announced no usable world settings (dt, arena side and "
+            f"bases): {type(error).__name__}: {error}"
+        ) from None
 
 
 def carried_over(brain: RobotBatch) -> RobotBatch:

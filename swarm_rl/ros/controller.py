@@ -13,6 +13,13 @@ once, for its observation. ROS's own ``use_sim_time`` (off by default) makes
 the node's clock follow ``/clock`` when asked, e.g. for log times; it changes
 no decision.
 
+The world's tick (dt) and the arena's geometry (side, bases) come with the
+arena's announcement of its run (`swarm_rl.ros.announcer.arena_terms`), never
+from a world.yaml of the controller's own; it refuses a run (one line, exit 2)
+whose dt differs from its ``robot.foraging.control_period``. Its ``arena``
+and ``world_config`` parameters serve only the start-up check that its robot
+ids fit that arena (a typo in ``--robot-id`` stops it at once).
+
 Per observation of tick k it runs the robot core once (`RobotBatch.act`, a
 batch of one) and publishes the command for tick k, then a DecisionRecord for
 a collision stage that began. An observation of a tick already answered (the
@@ -36,14 +43,14 @@ from typing import Any
 from rclpy.node import Node
 from swarm_msgs.msg import Announce, DecisionRecord, RobotCommand, RobotObservation
 
+from sim_world.capacity import PlacementError, check_fits
 from sim_world.config import load_world_config
-from sim_world.placement import PlacementError, check_fits
 from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
 from swarm_contracts.ros.settings import ControllerNodeConfig, load_ros_config
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.ros.announcer import Announcer, carried_over
+from swarm_rl.ros.announcer import Announcer, arena_terms, carried_over
 from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
 from swarm_rl.ros.hosted import SharedBrain
 from swarm_rl.ros.thinking import Thinking
@@ -56,7 +63,8 @@ class ControllerNode(Node):
 
     `robot` is the robot's id (None: from the namespace), `seed` the run's
     root seed, `config`/`settings` the defaults of the robot's and the node's
-    parameters, `arena`/`world_file` which arena geometry the robot knows.
+    parameters, `arena`/`world_file` the arena its robot id must fit (checked at
+    start-up; the geometry the robot uses is the arena node's, `new_run`).
     """
 
     def __init__(
@@ -77,18 +85,22 @@ class ControllerNode(Node):
         world_file = self._declare("world_config", world_file, "world.yaml ('' = packaged).")
         self.config = params.configure(self, config, "robot.")
         self.settings = params.configure(self, settings, "controller.")
-        world = load_world_config(world_file or None, arena)
-        _check_id(world, self.robot)
-        self.dt = world.dt
-        self.geometry = ArenaGeometry.from_arena(world.arena)
+        _check_id(arena, world_file, self.robot)
+        self.dt: float | None = None
+        """The world's tick, s, from the arena's announcement (None until one is heard)."""
+        self.geometry: ArenaGeometry | None = None
+        """The arena's side and bases, from the same announcement."""
+        self.refusal = ""
+        """Why this node refused the arena's run ('' while it has not): it then exits 2."""
+        self.on_refusal: Any = lambda reason: None  # main: stop the process, naming why
+        self.early = 0  # observations heard before the arena's announcement (dropped)
         self.shared: SharedBrain | None = None
         """Set when this robot thinks in a batch with others (`swarm_rl.ros.hosted`)."""
         if not own_brain:
             self.brain = None
         else:
-            self.brain = RobotBatch(
-                self.config, self.geometry, [self.seed], [self.robot],
-                learning=self.settings.learning,
+            self.brain = RobotBatch(  # the geometry comes with the arena's run
+                self.config, None, [self.seed], [self.robot], learning=self.settings.learning,
             )  # fmt: skip
         if self.brain is not None and self.settings.policy_in:
             self.brain.load(self.settings.policy_in)
@@ -113,23 +125,38 @@ class ControllerNode(Node):
             settings=json.dumps(self.config.model_dump(mode="json")),
         )  # fmt: skip
 
-    def new_run(self, previous: int, msg: Announce) -> None:
-        """A new run id from the arena: after another one, the arena was restarted.
+    def new_run(self, previous: int, msg: Announce) -> bool:
+        """A new run id from the arena (`msg`); False when this node refuses the run.
 
-        The old run's state goes (the last answer, whose tick the new run
-        counts up to again; the save schedule; the robot's stage, foraging
-        state and random streams); what the robot learned stays
-        (`carried_over`). Then the node announces itself for the new run.
+        The run's dt and arena geometry are the arena's (`arena_terms`); a dt
+        other than the robot's control period is refused (`refusal`, exit 2).
+        After another run id, the arena was restarted: the old run's state
+        goes (the last answer, whose tick the new run counts up to again; the
+        save schedule; the robot's stage, foraging state and random streams);
+        what the robot learned stays (`carried_over`). Then the node announces
+        itself for the new run.
         """
-        if not previous:
-            return
-        self.last, self.next_save = None, self.settings.save_period
+        try:
+            terms = arena_terms(msg)
+            if problem := terms.period_error(self.config.foraging.control_period):
+                raise ValueError(f"the arena {msg.node}: {problem}")
+        except ValueError as error:
+            self.refusal = f"controller: robot {self.robot}: {error}"
+            log.error("%s", self.refusal)
+            self.on_refusal(self.refusal)
+            return False
+        self.dt, self.geometry = terms.dt, terms.geometry
+        if previous:
+            self.last, self.next_save = None, self.settings.save_period
+            if self.brain is not None:
+                self.brain = carried_over(self.brain)
+            log.info("robot %d: new run %016x (the arena restarted): its state reset, the "
+                     "learned tables kept", self.robot, msg.run)  # fmt: skip
         if self.brain is not None:
-            self.brain = carried_over(self.brain)
+            self.brain.geometry = terms.geometry
         if self.shared is not None:
-            self.shared.new_run(msg.run)
-        log.info("robot %d: new run %016x (the arena restarted): its state reset, the "
-                 "learned tables kept", self.robot, msg.run)  # fmt: skip
+            self.shared.new_run(msg.run, terms, restarted=bool(previous))
+        return True
 
     def _declare(self, name: str, default: Any, description: str) -> Any:
         return params.scalar(self, name, default, description)
@@ -157,6 +184,12 @@ class ControllerNode(Node):
             return
         if msg.robot_id != self.robot:
             log.warning("robot %d: observation for robot %d ignored", self.robot, msg.robot_id)
+            return
+        if self.dt is None:  # only without the handshake (arena.wait_for_controllers: false)
+            self.early += 1
+            if self.early == 1:
+                log.warning("robot %d: observations before the arena's announcement of its run "
+                            "(its dt and geometry) are dropped", self.robot)  # fmt: skip
             return
         sim_time = msg.tick * self.dt
         if self.settings.save_period and sim_time >= self.next_save:
@@ -194,10 +227,10 @@ class ControllerNode(Node):
         self.brain.save(self.settings.policy_out)  # atomic: persistence.save renames
 
 
-def _check_id(world: Any, robot: int) -> None:
-    """ConfigError if robot `robot` cannot exist in `world`'s arena (a typo, surely)."""
+def _check_id(arena: str, world_file: str, robot: int) -> None:
+    """ConfigError if robot `robot` cannot exist in arena `arena` (a typo, surely)."""
     try:
-        check_fits(world, robot + 1)
+        check_fits(load_world_config(world_file or None, arena), robot + 1)
     except PlacementError as error:
         raise ConfigError(f"controller: robot_id {robot}: {error}") from None
 
@@ -274,8 +307,8 @@ def build(options: Any) -> list[ControllerNode]:
         first = nodes[0]
         span = f"{hosted[0]}-{hosted[-1]}"
         shared = SharedBrain(
-            first.config, first.geometry, first.seed, hosted, learning=first.settings.learning,
-            dt=first.dt, policy_in=(options.policy_in or "").format(robot=span),
+            first.config, first.seed, hosted, learning=first.settings.learning,
+            policy_in=(options.policy_in or "").format(robot=span),
             policy_out=(options.policy_out or "").format(robot=span),
         )  # fmt: skip
         for row, node in enumerate(nodes):
@@ -296,6 +329,7 @@ def main(args: list[str] | None = None) -> None:
         runtime.finish(executor)
         raise SystemExit(2) from None
     for node in nodes:
+        node.on_refusal = stop.set
         executor.add_node(node)
     log.info("robots %s ready (%s)", [n.robot for n in nodes], nodes[0].config.method.name)
     try:
@@ -310,6 +344,8 @@ def main(args: list[str] | None = None) -> None:
         if shared is not None:
             shared.thinking.report(f"robots {shared.ids[0]}-{shared.ids[-1]}")
         runtime.finish(executor)
+    if any(node.refusal for node in nodes):
+        raise SystemExit(2)
 
 
 if __name__ == "__main__":

@@ -21,8 +21,8 @@ from typing import Any
 
 from swarm_msgs.msg import RobotObservation
 
-from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.ros.announcer import carried_over
+from swarm_rl.robot import RobotBatch
+from swarm_rl.ros.announcer import ArenaTerms, carried_over
 from swarm_rl.ros.conversions import command_message, decision_message, observations_from_messages
 from swarm_rl.ros.thinking import Thinking
 
@@ -34,15 +34,17 @@ class SharedBrain:
 
     `nodes[row]` must provide ``publish_answer(msg)`` and
     ``publish_decision(msg)``; `policy_in`/`policy_out` are the batch's learner
-    state files ('' for none).
+    state files ('' for none). The world's dt and the arena's geometry come
+    with each run (`new_run`), from the arena's announcement.
     """
 
     def __init__(
-        self, config: Any, geometry: ArenaGeometry, seed: int, ids: list[int], *,
-        learning: bool, dt: float, policy_in: str = "", policy_out: str = "",
+        self, config: Any, seed: int, ids: list[int], *,
+        learning: bool, policy_in: str = "", policy_out: str = "",
     ) -> None:  # fmt: skip
-        self.brain = RobotBatch(config, geometry, [seed] * len(ids), ids, learning=learning)
-        self.ids, self.dt, self.policy_out = ids, dt, policy_out
+        self.brain = RobotBatch(config, None, [seed] * len(ids), ids, learning=learning)
+        self.ids, self.policy_out = ids, policy_out
+        self.dt: float | None = None  # the world's tick, s (from the arena, `new_run`)
         self.row_of = {robot: row for row, robot in enumerate(ids)}
         self.nodes: list[Any] = [None] * len(ids)
         self.pending: dict[int, RobotObservation] = {}
@@ -77,12 +79,19 @@ class SharedBrain:
             for record in self.brain.decisions.records():
                 self.nodes[record.row].publish_decision(decision_message(record))
 
-    def new_run(self, run: int) -> None:
-        """A restarted arena (run id `run`): keep the learned tables, drop the rest (once)."""
+    def new_run(self, run: int, terms: ArenaTerms, *, restarted: bool) -> None:
+        """The arena's run `run` (its dt and geometry `terms`), once for all the nodes.
+
+        `restarted`: it follows another run (the arena restarted), so the
+        learned tables are kept and the rest is dropped.
+        """
         if run == self.run:
             return
-        self.run, self.pending, self.tick = run, {}, -1
-        self.brain = carried_over(self.brain)
+        self.run, self.dt = run, terms.dt
+        if restarted:
+            self.pending, self.tick = {}, -1
+            self.brain = carried_over(self.brain)
+        self.brain.geometry = terms.geometry
 
     def save(self) -> None:
         """Write the batch's learner (and runtime) state to policy_out, atomically."""
