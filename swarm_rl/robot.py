@@ -29,7 +29,7 @@ import numpy as np
 from swarm_contracts import fmath
 from swarm_contracts.types import Command
 
-from . import persistence
+from . import compiled, persistence
 from .config import RobotConfig
 from .methods import StageInput, make_method
 from .records import Decisions, StageCounters
@@ -99,6 +99,10 @@ class RobotBatch:
         robot_ids: (B,) each row's robot index in its world (its stream is
             ``swarm_contracts.seeding.robot_stream(seed, id)``).
         learning: learning phase (True) or frozen greedy evaluation (False).
+        core: which implementation runs the tick (`swarm_rl.compiled`): "auto" (the
+            compiled one when the method has it, else numpy), "compiled" (an error
+            when the method has none) or "python" (the numpy reference). Every path
+            gives the same bits.
     """
 
     def __init__(
@@ -109,6 +113,7 @@ class RobotBatch:
         robot_ids: np.ndarray,
         *,
         learning: bool = True,
+        core: str = "auto",
     ) -> None:
         self.config = config
         self.geometry = geometry
@@ -136,6 +141,9 @@ class RobotBatch:
         self._w_max = fc.max_angular_speed
         self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
+        self._compiled = compiled.select(self, core)
+        self.core = "python" if self._compiled is None else "compiled"
+        """The implementation that runs `act`: "compiled" or "python"."""
 
     @classmethod
     def for_worlds(
@@ -146,12 +154,13 @@ class RobotBatch:
         robots: int,
         *,
         learning: bool = True,
+        core: str = "auto",
     ) -> RobotBatch:
         """The robots of len(seeds) worlds of `robots` each, rows world-major."""
         seeds = np.asarray(seeds, dtype=np.int64)
         rows_seed = np.repeat(seeds, robots)
         rows_id = np.tile(np.arange(robots), len(seeds))
-        return cls(config, geometry, rows_seed, rows_id, learning=learning)
+        return cls(config, geometry, rows_seed, rows_id, learning=learning, core=core)
 
     def _init_state(self) -> None:
         b = self.size
@@ -232,6 +241,8 @@ class RobotBatch:
 
     def act(self, obs: object) -> Command:
         """One control tick: the command (B rows) answering `obs` (an `Observation`)."""
+        if self._compiled is not None:
+            return self._compiled.act(obs)
         tick, ranges, kinds, pose, carrying = self._check(obs)
         u = self.streams.next()
         theta = pose[:, 2]

@@ -1,0 +1,182 @@
+"""The compiled path of `RobotBatch.act`: the whole tick in one numba pass (`swarm_rl.kernels`).
+
+`RobotBatch(..., core=...)` picks the path: ``python`` runs the numpy
+reference (every method, including those registered from outside),
+``compiled`` the kernel (an error when the batch's method has none), ``auto``
+(the default) the kernel when there is one and numba imports, else numpy.
+Both paths give the same commands, decisions, learner tables and stage
+counters to the bit (`test/test_robot_core_paths.py`, `bench/digest.py`).
+
+Compiled so far: the modular method with float arithmetic, under every
+reading the configuration offers (binary and extended states, bonus_scale
+range and std, council sigma_unit deg and step, credit executed and vote,
+clear_vote sector and heading, rewards delta, omega and ei, avoidance.end and
+collision_ends, learning on and off). The other methods, and the modular
+method with ``ucb.arithmetic: fixed``, run the numpy path.
+
+The kernel works in place on the batch's own arrays (the stage book, the
+learner's tables, the foraging arrays), so `counters`, `learner_arrays`,
+save, load and resume see one state whichever path runs.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from swarm_contracts.types import Command
+
+from .methods import ModularMethod
+from .records import Decisions
+
+if TYPE_CHECKING:
+    from .robot import RobotBatch
+
+CORES = ("auto", "compiled", "python")
+"""The values of `RobotBatch`'s ``core`` keyword."""
+
+
+def unsupported(batch: RobotBatch) -> str | None:
+    """Why `batch` cannot run the compiled path, or None when it can."""
+    method = batch.method
+    if type(method) is not ModularMethod:
+        return f"method {batch.config.method.name!r} has no compiled path (only modular has)"
+    if method.fixed is not None:
+        return "ucb.arithmetic 'fixed' has no compiled path (only 'float' has)"
+    try:
+        import numba  # noqa: F401
+    except ImportError:  # pragma: no cover - numba is a dependency
+        return "numba is not installed"
+    return None
+
+
+def select(batch: RobotBatch, core: str) -> CompiledCore | None:
+    """The compiled core for `batch` under ``core`` (auto, compiled, python), or None."""
+    if core not in CORES:
+        raise ValueError(f"core must be one of {CORES}, got {core!r}")
+    if core == "python":
+        return None
+    reason = unsupported(batch)
+    if reason is None:
+        return CompiledCore(batch)
+    if core == "compiled":
+        raise ValueError(f"core 'compiled': {reason}; use core 'auto' or 'python'")
+    return None
+
+
+class CompiledCore:
+    """The kernel's arguments for one batch, bound once: parameters and the batch's arrays."""
+
+    def __init__(self, batch: RobotBatch) -> None:
+        from . import kernels
+
+        self._kernel = kernels.modular_tick
+        self._buffers = kernels.decision_buffers
+        self.batch = batch
+        config, method = batch.config, batch.method
+        fc, k = config.foraging, kernels
+        fp = np.zeros(14)
+        fp[k.F_DT] = batch._dt
+        fp[k.F_WANDER_P] = batch._wander_p
+        fp[k.F_TWO_WANDER] = 2.0 * batch._wander_turn
+        fp[k.F_WANDER] = batch._wander_turn
+        fp[k.F_TWO_SPREAD] = 2.0 * batch._wall_spread
+        fp[k.F_SPREAD] = batch._wall_spread
+        fp[k.F_TURN_LIMIT] = batch._turn_limit
+        fp[k.F_GAIN] = fc.heading_gain
+        fp[k.F_W_MAX] = batch._w_max
+        fp[k.F_CRUISE] = fc.cruise_speed
+        learner = method.learner
+        fp[k.F_RATE] = learner.rate
+        fp[k.F_EXPLORATION] = learner.exploration
+        fp[k.F_ALPHA] = config.reward.alpha
+        fp[k.F_BETA] = config.reward.beta
+        ip = np.zeros(10, dtype=np.int64)
+        ip[k.I_ACTION_TICKS] = batch._action_ticks
+        ip[k.I_ESCAPE_TICKS] = batch._escape_ticks
+        ip[k.I_END_WHEN_CLEAR] = batch._end_when_clear
+        ip[k.I_C_UNTIL_FREE] = batch._c_until_free
+        ip[k.I_EXTENDED] = batch._extended
+        ip[k.I_STD] = learner.rate_stats is not None
+        ip[k.I_EXECUTED] = config.council.credit == "executed"
+        ip[k.I_REWARD] = k.REWARD_KINDS[config.reward.kind]
+        ip[k.I_PER_TIME] = method.per_time
+        ip[k.I_SECTOR_VOTE] = config.council.clear_vote == "sector"
+        self._fp, self._ip = fp, ip
+        self._radius = np.float32(batch._radius)  # the readings are compared at float32
+        self._centres = np.ascontiguousarray(batch.geometry.base_centres, dtype=np.float64)
+        self._weights = np.ascontiguousarray(method.kernel, dtype=np.float64)
+        book = batch._book
+        self._foraging = (
+            batch._started,
+            batch._target,
+            batch._avoiding,
+            batch._avoid_end,
+            batch._hold_end,
+        )
+        self._book = (book.stage, book.stage_start, book.clear_tick, book.previous, book.totals)
+        stats = learner.rate_stats if learner.rate_stats is not None else np.zeros((1, 3))
+        self._learner = (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats)
+        self._out = self._buffers(batch.size)
+        self._method_name = config.method.name
+
+    def act(self, obs: object) -> Command:
+        """`RobotBatch.act` for this batch, compiled."""
+        batch = self.batch
+        tick, ranges, kinds, pose, carrying = batch._check(obs)
+        heading = np.asarray(obs.neighbour_heading, dtype=np.float64)
+        u = batch.streams.next()
+        b = batch.size
+        command = (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
+        out = self._out
+        m = self._kernel(
+            tick,
+            batch.learning,
+            ranges,
+            np.ascontiguousarray(kinds, dtype=np.uint8),
+            np.ascontiguousarray(heading),
+            np.ascontiguousarray(pose, dtype=np.float64),
+            np.ascontiguousarray(carrying),
+            u,
+            self._radius,
+            self._fp,
+            self._ip,
+            self._centres,
+            self._weights,
+            self._foraging,
+            self._book,
+            self._learner,
+            command,
+            out,
+        )
+        batch.decisions = None if m == 0 else self._decisions(tick, m, out)
+        return Command(linear=command[0], angular=command[1], led=command[2])
+
+    def _decisions(self, tick: int, m: int, out: tuple) -> Decisions:
+        """The record of the M stages the kernel began (its buffers are the record's)."""
+        batch = self.batch
+        self._out = self._buffers(batch.size)  # the record keeps these
+        if m < batch.size:
+            out = tuple(a[:m] for a in out)
+        rows = out[0]
+        return Decisions(
+            tick=tick,
+            time=tick * batch._dt,
+            method=self._method_name,
+            action_space=batch.method.action_space,
+            learning=batch.learning,
+            rows=rows,
+            robot_ids=batch.robot_ids[rows],
+            stage=out[1],
+            sensor_state=out[2],
+            full_state=out[3],
+            votes=out[4],
+            distribution=out[5],
+            action=out[6],
+            robots_in_collision=out[7],
+            previous_valid=out[8],
+            previous_collision_time=out[9],
+            previous_productive_time=out[10],
+            previous_reward=out[11],
+        )

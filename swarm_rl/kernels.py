@@ -1,0 +1,480 @@
+"""The robot core's tick compiled (numba): one pass over the rows for the modular method.
+
+`modular_tick` carries out `RobotBatch.act`'s tick order (sense, stage
+bookkeeping, close / learn / decide / begin for the rows whose stage begins,
+steer, control) row by row in one loop. Rows are independent (each has its
+own stage book, learner tables and draws), so running a row's whole tick
+before the next row's gives what the array code gives.
+
+Every floating-point expression is the numpy path's, operation for operation
+and in the same order: IEEE-754 double without fast-math, so LLVM fuses no
+multiply and add (as in `sim_world.kernels`); the sums numpy reduces pairwise
+(8 accumulators over a contiguous axis of 8) are written out pairwise, the
+ones it adds sequentially are added in sequence. `atan2` and `log` are
+`swarm_contracts.fmath`'s series, for one scalar. `bench/digest.py --check`
+and `test/test_robot_core_paths.py` check the bits against the numpy path.
+
+The compiled cache lives beside this file (``cache=True``); `tools/setup.sh`
+fills it at install (`warm_up`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from swarm_contracts import fmath
+
+__all__ = ["atan2", "log", "modular_tick", "warm_up"]
+
+SENSORS = 8
+STEP = np.pi / 4.0  # swarm_rl.states.STEP
+_PI = np.pi
+_TWO_PI = 2.0 * np.pi
+_NAN = np.nan
+_INF = np.inf
+_ATAN_SERIES = np.array(fmath._ATAN_SERIES)
+_LOG_SERIES = np.array(fmath._LOG_SERIES)
+_BIG = np.finfo(np.float64).max  # np.nan_to_num's value for inf
+
+# the float parameters `fp` of modular_tick, by index
+(
+    F_DT,
+    F_WANDER_P,
+    F_TWO_WANDER,
+    F_WANDER,
+    F_TWO_SPREAD,
+    F_SPREAD,
+    F_TURN_LIMIT,
+    F_GAIN,
+    F_W_MAX,
+    F_CRUISE,
+    F_RATE,
+    F_EXPLORATION,
+    F_ALPHA,
+    F_BETA,
+) = range(14)
+# the integer parameters `ip`, by index
+(
+    I_ACTION_TICKS,
+    I_ESCAPE_TICKS,
+    I_END_WHEN_CLEAR,
+    I_C_UNTIL_FREE,
+    I_EXTENDED,
+    I_STD,
+    I_EXECUTED,
+    I_REWARD,
+    I_PER_TIME,
+    I_SECTOR_VOTE,
+) = range(10)
+REWARD_KINDS = {"delta": 0, "omega": 1, "ei": 2}
+# columns of StageBook.previous (swarm_rl.stages)
+_FULL, _ACTION, _GREEDY, _N = 2 * SENSORS, 2 * SENSORS + 1, 2 * SENSORS + 2, 2 * SENSORS + 3
+
+
+@njit(cache=True, inline="always")
+def atan2(y: float, x: float) -> float:
+    """fmath.atan2 for one pair of floats, the same operations (rad in [-pi, pi])."""
+    ax, ay = abs(x), abs(y)
+    swap = ay > ax
+    num, den = (ax, ay) if swap else (ay, ax)
+    t = num / den if den > 0.0 else 0.0
+    far = t > fmath._TAN_15
+    u = (t * fmath._SQRT3 - 1.0) / (t + fmath._SQRT3) if far else t
+    z = u * u
+    p = _ATAN_SERIES[0]
+    for k in range(1, len(_ATAN_SERIES)):
+        p = p * z + _ATAN_SERIES[k]
+    a = u + u * z * p
+    if far:
+        a = fmath._SIXTH_PI + a
+    if swap:
+        a = fmath._HALF_PI - a
+    if x < 0.0:
+        a = fmath._PI - a
+    return math.copysign(a, y)
+
+
+@njit(cache=True, inline="always")
+def log(x: float) -> float:
+    """fmath.log for one finite x > 0, the same operations (the UCB1 counts' log n)."""
+    m, e = math.frexp(x)
+    if m < fmath._SQRT_HALF:
+        m = m + m
+        e -= 1
+    ef = float(e)
+    f = m - 1.0
+    s = f / (m + 1.0)
+    z = s * s
+    p = _LOG_SERIES[0]
+    for k in range(1, len(_LOG_SERIES)):
+        p = p * z + _LOG_SERIES[k]
+    log_m = (s + s) + s * z * p
+    return ef * fmath._LN2_HI + (log_m + ef * fmath._LN2_LO)
+
+
+@njit(cache=True, inline="always")
+def _wrap(angle: float) -> float:
+    """(angle + pi) % 2 pi - pi with numpy's float remainder (fmod, then the sign fix)."""
+    x = angle + _PI
+    mod = np.fmod(x, _TWO_PI)
+    if mod != 0.0:
+        if mod < 0.0:
+            mod += _TWO_PI
+    else:
+        mod = 0.0
+    return mod - _PI
+
+
+@njit(cache=True, inline="always")
+def _home(px: float, py: float, centres: np.ndarray) -> float:
+    """Absolute heading rad from (px, py) m to the nearest base (RobotBatch._home_heading)."""
+    if centres.shape[0] == 1:
+        return atan2(centres[0, 1] - py, centres[0, 0] - px)
+    best, bx, by = _INF, 0.0, 0.0
+    for k in range(centres.shape[0]):
+        dx = centres[k, 0] - px
+        dy = centres[k, 1] - py
+        d = dx * dx + dy * dy
+        if d < best or k == 0:
+            best, bx, by = d, dx, dy
+    return atan2(by, bx)
+
+
+@njit(cache=True, inline="always")
+def _argmax_rotated(score: np.ndarray, offset: int) -> int:
+    """learners.common.argmax_rotated for one row: the first maximum at or after `offset`."""
+    arms = score.shape[0]
+    top = score[0]  # np.maximum.reduce: a NaN wins (and then no entry equals the maximum)
+    for a in range(1, arms):
+        if np.isnan(top):
+            break
+        if np.isnan(score[a]) or score[a] > top:
+            top = score[a]
+    best, rank = 0, arms
+    for a in range(arms):
+        if score[a] == top:
+            r = (a - offset) % arms
+            if r < rank:
+                best, rank = a, r
+    return best
+
+
+@njit(cache=True, inline="always")
+def _choose(values, counts, b, sensor, state, offset, greedy, scale, score):
+    """CTUCB1.choose for one (robot, learner, state): the arm, ties broken at `offset`."""
+    arms = score.shape[0]
+    if greedy:
+        for a in range(arms):
+            score[a] = values[b, sensor, state, a] if counts[b, sensor, state, a] > 0 else -_INF
+        return _argmax_rotated(score, offset)
+    total = 0
+    for a in range(arms):
+        total += counts[b, sensor, state, a]
+    log_n = log(float(max(total, 1))) * 2.0
+    for a in range(arms):
+        n_a = counts[b, sensor, state, a]
+        if n_a > 0:
+            score[a] = math.sqrt(log_n / float(n_a)) * scale + values[b, sensor, state, a]
+        else:
+            score[a] = _INF
+    return _argmax_rotated(score, offset)
+
+
+@njit(cache=True, inline="always")
+def _reward(kind, c, p, n, alpha, beta):
+    """rewards.reward for one stage: C, P s and n robots."""
+    if kind == 0:
+        return beta * p - alpha * c - float(n - 1) * (alpha + beta) * c
+    if kind == 1:
+        return p - c
+    total = c + p
+    return c / total if total > 0 else 0.0
+
+
+@njit(cache=True, inline="always")
+def _learn(b, prev, sample, fp, ip, values, counts, rate_min, rate_max, rate_stats):
+    """CTUCB1.update of robot b with the finished stage's row `prev` and rate `sample`."""
+    rate = fp[F_RATE]
+    for sensor in range(SENSORS):
+        state = prev[sensor]
+        arm = prev[_ACTION] if ip[I_EXECUTED] else prev[SENSORS + sensor]
+        old = values[b, sensor, state, arm]
+        pulls = counts[b, sensor, state, arm]
+        values[b, sensor, state, arm] = sample if pulls == 0 else old + rate * (sample - old)
+        counts[b, sensor, state, arm] = pulls + 1
+    lo, hi = rate_min[b], rate_max[b]
+    rate_min[b] = lo if (lo <= sample or np.isnan(lo)) else sample
+    rate_max[b] = hi if (hi >= sample or np.isnan(hi)) else sample
+    if ip[I_STD]:
+        n = rate_stats[b, 0] + 1.0
+        delta = sample - rate_stats[b, 1]
+        mean = rate_stats[b, 1] + delta / n
+        rate_stats[b, 2] += delta * (sample - mean)
+        rate_stats[b, 0], rate_stats[b, 1] = n, mean
+
+
+@njit(cache=True, inline="always")
+def _scale(b, ip, exploration, rate_min, rate_max, rate_stats):
+    """CTUCB1._scale of robot b times the exploration weight."""
+    if ip[I_STD]:
+        spread = 2.0 * math.sqrt(rate_stats[b, 2] / max(rate_stats[b, 0], 1.0))
+    else:
+        spread = rate_max[b] - rate_min[b]
+    return (spread if spread > 0 else 1.0) * exploration
+
+
+@njit(cache=True)
+def _stage(b, m, tick, learning, block, heading, u, fp, ip, weights, book, learner, out, work):
+    """Close, learn, decide and begin the stage of row b; its decision goes to row m of `out`."""
+    stage, stage_start, clear_tick, previous, totals = book
+    values, counts, rate_min, rate_max, rate_stats = learner
+    d_rows, d_stage, d_sensor, d_full, d_votes, d_dist, d_action, d_n, d_valid = out[:9]
+    d_c, d_p, d_r = out[9:]
+    votes, score, fused, cdf = work
+    # the states (swarm_rl.states) and n, from the float32 readings
+    full, blocked, same = 0, 0, 0
+    for i in range(SENSORS):
+        s = 0
+        if block[i]:
+            full += 1 << i
+            blocked += 1
+            j = (i + 1) % SENSORS
+            if heading[j] == heading[i]:  # NaN where not blocked: never equal
+                same += 1
+            s = 1
+            if ip[I_EXTENDED]:
+                h = heading[i]
+                h = 0.0 if np.isnan(h) else (_BIG if h > _BIG else (-_BIG if h < -_BIG else h))
+                s = int(np.rint(h / STEP)) % SENSORS + 1
+        d_sensor[m, i] = s
+    n = 1 + blocked - same
+    # close the running stage (StageBook.close)
+    dt = fp[F_DT]
+    valid = stage[b] > 0
+    start = stage_start[b]
+    length = tick - start
+    c_ticks = clear_tick[b] - start if clear_tick[b] >= 0 else length
+    c = c_ticks * dt
+    p = (length - c_ticks) * dt
+    value = _reward(ip[I_REWARD], c, p, previous[b, _N], fp[F_ALPHA], fp[F_BETA])
+    if valid:
+        totals[b, 0] += 1.0
+        totals[b, 1] += c
+        totals[b, 2] += p
+        totals[b, 3] += value
+        if learning:
+            utility = -value if ip[I_REWARD] == 2 else value
+            sample = utility / (length * dt) if ip[I_PER_TIME] else utility
+            _learn(b, previous[b], sample, fp, ip, values, counts, rate_min, rate_max, rate_stats)
+    d_valid[m] = valid
+    d_c[m] = c if valid else _NAN
+    d_p[m] = p if valid else _NAN
+    d_r[m] = value if valid else _NAN
+    # decide (ModularMethod.decide): the blocked sensors' learners vote, the council samples
+    bits = np.int64(u[4] * 16777216.0)  # the method's uniforms are columns 2..5
+    scale = _scale(b, ip, fp[F_EXPLORATION], rate_min, rate_max, rate_stats)
+    for i in range(SENSORS):
+        votes[i] = i if ip[I_SECTOR_VOTE] else 0
+        if block[i]:
+            offset = (bits >> (3 * i)) & 7
+            votes[i] = _choose(
+                values, counts, b, i, d_sensor[m, i], offset, not learning, scale, score
+            )
+    for a in range(SENSORS):  # a reduction over the votes' axis: in sequence
+        f = weights[votes[0], a]
+        for i in range(1, SENSORS):
+            f += weights[votes[i], a]
+        fused[a] = f
+    total = ((fused[0] + fused[1]) + (fused[2] + fused[3])) + (
+        (fused[4] + fused[5]) + (fused[6] + fused[7])
+    )  # numpy's pairwise sum of 8
+    acc = 0.0
+    for a in range(SENSORS):
+        d_dist[m, a] = fused[a] / total
+        acc = d_dist[m, a] if a == 0 else acc + d_dist[m, a]
+        cdf[a] = acc
+    target = u[5] * cdf[SENSORS - 1]
+    action = 0
+    for a in range(SENSORS):
+        if cdf[a] <= target:
+            action += 1
+    action = min(action, SENSORS - 1)
+    # record, then begin (StageBook.begin)
+    d_rows[m] = b
+    d_stage[m] = stage[b]
+    d_full[m] = full
+    d_action[m] = action
+    d_n[m] = n
+    for i in range(SENSORS):
+        d_votes[m, i] = votes[i]
+        previous[b, i] = d_sensor[m, i]
+        previous[b, SENSORS + i] = votes[i]
+    previous[b, _FULL] = full
+    previous[b, _ACTION] = action
+    previous[b, _GREEDY] = 1
+    previous[b, _N] = n
+    stage[b] += 1
+    stage_start[b] = tick
+    clear_tick[b] = -1
+    return action * STEP
+
+
+@njit(cache=True)
+def modular_tick(
+    tick,  # int, this observation's tick
+    learning,  # bool
+    ranges,  # (B, 8) float32, m
+    kinds,  # (B, 8) uint8
+    neighbour_heading,  # (B, 8) float64, rad (NaN where no robot)
+    pose,  # (B, 3) float64: x, y m, theta rad
+    carrying,  # (B,) bool
+    u,  # (B, 6) this tick's uniforms
+    radius,  # float32 collision radius, m
+    fp,  # (14,) float64 parameters, F_*
+    ip,  # (10,) int64 parameters, I_*
+    centres,  # (K, 2) bases' centres, m
+    weights,  # (8, 8) the council's kernel
+    foraging,  # (started (1,), target (B,), avoiding (B,), avoid_end (B,), hold_end (B,))
+    book,  # StageBook's (stage, stage_start, clear_tick, previous (B, 20), totals (B, 4))
+    learner,  # CTUCB1's (values, counts, rate_min, rate_max, rate_stats (B or 1, 3))
+    command,  # out: (linear (B,) m/s, angular (B,) rad/s, led (B,) uint8)
+    out,  # out: the decisions' 12 arrays (B, ...), rows m filled in order
+):
+    """One tick of B modular (float) robots in place; returns M, the stages begun."""
+    started, target, avoiding, avoid_end, hold_end = foraging
+    linear, angular, led = command
+    b_rows = pose.shape[0]
+    if not started[0]:
+        for b in range(b_rows):
+            target[b] = pose[b, 2]
+        started[0] = True
+    block = np.empty(SENSORS, np.bool_)
+    wall = np.empty(SENSORS, np.bool_)
+    heading = np.empty(SENSORS)
+    work = (np.empty(SENSORS, np.int64), np.empty(SENSORS), np.empty(SENSORS), np.empty(SENSORS))
+    clear_tick = book[2]
+    m = 0
+    for b in range(b_rows):
+        theta = pose[b, 2]
+        any_block = False
+        for i in range(SENSORS):
+            near = ranges[b, i] <= radius
+            block[i] = near and kinds[b, i] == 1
+            wall[i] = near and kinds[b, i] == 2
+            any_block |= block[i]
+            # the sensed robot's heading at float32 precision, NaN where not blocked
+            h = np.float64(np.float32(neighbour_heading[b, i]))
+            heading[i] = h if block[i] else _NAN
+        busy = avoiding[b] and tick < avoid_end[b]
+        if ip[I_END_WHEN_CLEAR]:
+            busy = busy and any_block
+        avoiding[b] = busy
+        in_collision = (any_block or busy) if ip[I_C_UNTIL_FREE] else any_block
+        if clear_tick[b] < 0 and not in_collision:
+            clear_tick[b] = tick
+        if any_block and not busy:
+            turn = _stage(
+                b,
+                m,
+                tick,
+                learning,
+                block,
+                heading,
+                u[b],
+                fp,
+                ip,
+                weights,
+                book,
+                learner,
+                out,
+                work,
+            )
+            m += 1
+            avoiding[b] = True
+            avoid_end[b] = tick + ip[I_ACTION_TICKS]
+            hold_end[b] = tick
+            target[b] = _wrap(theta + turn)
+        # steer (RobotBatch._steer)
+        free = not avoiding[b] and tick >= hold_end[b]
+        wander = free and u[b, 0] < fp[F_WANDER_P] and not carrying[b]
+        turn = u[b, 1] * fp[F_TWO_WANDER] - fp[F_WANDER]
+        goal = target[b] + turn * (1.0 if wander else 0.0)
+        if free and carrying[b]:
+            goal = _home(pose[b, 0], pose[b, 1], centres)
+        if free and (wall[0] or wall[1] or wall[7]):
+            goal = theta + _PI + u[b, 1] * fp[F_TWO_SPREAD] - fp[F_SPREAD]
+            hold_end[b] = tick + ip[I_ESCAPE_TICKS]
+        target[b] = _wrap(goal)
+        # control (RobotBatch._control)
+        error = _wrap(target[b] - theta)
+        w_max = fp[F_W_MAX]
+        angular[b] = min(max(fp[F_GAIN] * error, -w_max), w_max)
+        linear[b] = fp[F_CRUISE] if abs(error) <= fp[F_TURN_LIMIT] else 0.0
+        led[b] = 3 if avoiding[b] else (2 if carrying[b] else 1)
+    return m
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) the kernels for the argument types a batch uses."""
+    b = 2
+    modular_tick(
+        0,
+        True,
+        np.full((b, 8), np.inf, dtype=np.float32),
+        np.zeros((b, 8), dtype=np.uint8),
+        np.zeros((b, 8)),
+        np.zeros((b, 3)),
+        np.zeros(b, dtype=bool),
+        np.zeros((b, 6)),
+        np.float32(0.04),
+        np.ones(14),
+        np.zeros(10, dtype=np.int64),
+        np.zeros((1, 2)),
+        np.ones((8, 8)),
+        (
+            np.zeros(1, bool),
+            np.zeros(b),
+            np.zeros(b, bool),
+            np.zeros(b, np.int64),
+            np.zeros(b, np.int64),
+        ),
+        (
+            np.zeros(b, np.int64),
+            np.zeros(b, np.int64),
+            np.zeros(b, np.int64),
+            np.zeros((b, 20), np.int64),
+            np.zeros((b, 4)),
+        ),
+        (
+            np.zeros((b, 8, 2, 8)),
+            np.zeros((b, 8, 2, 8), np.int64),
+            np.zeros(b),
+            np.zeros(b),
+            np.zeros((b, 3)),
+        ),
+        (np.zeros(b), np.zeros(b), np.zeros(b, np.uint8)),
+        decision_buffers(b),
+    )
+
+
+def decision_buffers(b: int) -> tuple:
+    """Fresh arrays (B, ...) for one tick's decisions: rows, stage, sensor_state, full_state,
+    votes, distribution, action, robots_in_collision, previous_valid, C, P, reward."""
+    i8 = np.int64
+    return (
+        np.empty(b, i8),
+        np.empty(b, i8),
+        np.empty((b, SENSORS), i8),
+        np.empty(b, i8),
+        np.empty((b, SENSORS), i8),
+        np.empty((b, SENSORS)),
+        np.empty(b, i8),
+        np.empty(b, i8),
+        np.empty(b, np.bool_),
+        np.empty(b),
+        np.empty(b),
+        np.empty(b),
+    )

@@ -1,0 +1,163 @@
+"""The compiled robot core (issue 15) against the numpy reference: the same bits, every reading.
+
+`RobotBatch(core="compiled")` runs the tick in one numba pass
+(`swarm_rl.kernels`); `core="python"` the numpy code. Over a few hundred
+ticks of a real world (learning, then greedy), both must give the same
+commands, the same decisions (every field, dtype and shape), the same learner
+tables and stage counters, and the same saved state.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from swarm_contracts import fmath
+from swarm_contracts.configio import with_overrides
+from swarm_rl import kernels
+from swarm_rl.config import RobotConfig
+from swarm_rl.robot import ArenaGeometry, RobotBatch
+
+TICKS = 300
+
+# every reading the compiled path covers, each toggled from the defaults, and some together
+READINGS = [
+    {},
+    {"method.state": "extended"},
+    {"ucb.bonus_scale": "range"},
+    {"council.sigma_unit": "step"},
+    {"council.credit": "executed"},
+    {"council.clear_vote": "heading"},
+    {"reward.kind": "omega"},
+    {"reward.kind": "ei"},
+    {"avoidance.end": "time", "avoidance.collision_ends": "clear"},
+    {
+        "method.state": "extended",
+        "council.sigma_unit": "step",
+        "council.clear_vote": "heading",
+        "ucb.bonus_scale": "range",
+        "reward.kind": "ei",
+    },
+    {"reward.alpha": 0.5, "reward.beta": 2.0, "ucb.exploration": 0.3, "ucb.rate": 0.25},
+]
+
+
+def _config(overrides: dict) -> RobotConfig:
+    return with_overrides(RobotConfig(), overrides, "test") if overrides else RobotConfig()
+
+
+def _same(a: object, b: object, what: str) -> None:
+    if isinstance(a, np.ndarray):
+        assert isinstance(b, np.ndarray), what
+        assert (a.dtype, a.shape) == (b.dtype, b.shape), what
+        assert np.ascontiguousarray(a).tobytes() == np.ascontiguousarray(b).tobytes(), what
+    else:
+        assert a == b or (a is None and b is None), what
+
+
+def _same_tick(python: RobotBatch, compiled: RobotBatch, cp, cc, tick: int) -> None:
+    for field in ("linear", "angular", "led"):
+        _same(getattr(cp, field), getattr(cc, field), f"tick {tick}: command {field}")
+    dp, dc = python.decisions, compiled.decisions
+    assert (dp is None) == (dc is None), f"tick {tick}: decisions"
+    if dp is not None:
+        for field in dataclasses.fields(dp):
+            name = field.name
+            _same(getattr(dp, name), getattr(dc, name), f"tick {tick}: decisions.{name}")
+
+
+def _same_state(python: RobotBatch, compiled: RobotBatch) -> None:
+    for name, table in python.learner_arrays().items():
+        _same(table, compiled.learner_arrays()[name], f"learner {name}")
+    for name, array in python.runtime.items():
+        _same(array, compiled.runtime[name], f"runtime {name}")
+    counters_p, counters_c = python.counters(), compiled.counters()
+    for field in dataclasses.fields(counters_p):
+        _same(getattr(counters_p, field.name), getattr(counters_c, field.name), field.name)
+
+
+def _run(overrides: dict, arena: str = "arena1", robots: int = 16, worlds: int = 2) -> int:
+    """Both paths side by side on one world batch; returns the stages begun."""
+    from sim_world import WorldBatch, load_world_config
+
+    world_config = load_world_config(arena=arena)
+    geometry = ArenaGeometry.from_arena(world_config.arena)
+    config = _config(overrides)
+    seeds = list(range(3, 3 + worlds))
+    world = WorldBatch(world_config, robots, worlds)
+    obs, _ = world.reset(seeds=seeds)
+    python = RobotBatch.for_worlds(config, geometry, seeds, robots, core="python")
+    compiled = RobotBatch.for_worlds(config, geometry, seeds, robots, core="compiled")
+    assert (python.core, compiled.core) == ("python", "compiled")
+    for tick in range(TICKS):
+        if tick == TICKS // 2:
+            python.learning = compiled.learning = False
+        cp, cc = python.act(obs), compiled.act(obs)
+        _same_tick(python, compiled, cp, cc, tick)
+        obs, _ = world.step(cp)
+    _same_state(python, compiled)
+    return int(compiled.counters().stages.sum())
+
+
+@pytest.mark.parametrize("overrides", READINGS, ids=lambda o: ",".join(map(str, o.values())))
+def test_compiled_and_python_paths_agree(overrides: dict) -> None:
+    assert _run(overrides) > 50  # enough stages to exercise close, learn and decide
+
+
+def test_two_bases_and_a_robot_alone_agree() -> None:
+    _run({}, arena="arena3", robots=24, worlds=1)
+    _run({"method.state": "extended"}, arena="arena2", robots=1, worlds=1)
+
+
+def test_a_run_resumes_across_the_paths(tmp_path) -> None:
+    """Saved by one path, loaded and continued by the other: the same as one path throughout."""
+    from sim_world import WorldBatch, load_world_config
+
+    world_config = load_world_config(arena="arena1")
+    geometry = ArenaGeometry.from_arena(world_config.arena)
+    world = WorldBatch(world_config, 12, 1)
+    obs, _ = world.reset(seeds=[8])
+    first = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="compiled")
+    reference = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="python")
+    for _ in range(150):
+        command = first.act(obs)
+        reference.act(obs)
+        obs, _ = world.step(command)
+    first.save(tmp_path / "state.npz")
+    resumed = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="python")
+    resumed.load(tmp_path / "state.npz")
+    for tick in range(150):
+        cr, cp = reference.act(obs), resumed.act(obs)
+        _same_tick(reference, resumed, cr, cp, tick)
+        obs, _ = world.step(cr)
+    _same_state(reference, resumed)
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [{"method.name": "random"}, {"method.name": "r_learning"}, {"ucb.arithmetic": "fixed"}],
+)
+def test_without_a_compiled_path_auto_runs_numpy_and_compiled_refuses(overrides: dict) -> None:
+    config = _config(overrides)
+    geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
+    assert RobotBatch(config, geometry, [1], [0]).core == "python"
+    with pytest.raises(ValueError, match="no compiled path"):
+        RobotBatch(config, geometry, [1], [0], core="compiled")
+    with pytest.raises(ValueError, match="core must be one of"):
+        RobotBatch(RobotConfig(), geometry, [1], [0], core="numba")
+    assert RobotBatch(RobotConfig(), geometry, [1], [0]).core == "compiled"
+
+
+def test_scalar_atan2_and_log_are_fmaths_bits() -> None:
+    rng = np.random.default_rng(11)
+    y, x = rng.normal(size=(2, 20_000)) * rng.choice([1e-3, 1.0, 1e3], size=(2, 20_000))
+    special = np.array([0.0, -0.0, 1.0, -1.0, 2.0, -2.0])
+    y = np.concatenate([y, np.repeat(special, 6)])
+    x = np.concatenate([x, np.tile(special, 6)])
+    compiled = np.array([kernels.atan2(a, b) for a, b in zip(y, x, strict=True)])
+    assert compiled.tobytes() == fmath.atan2(y, x).tobytes()
+    counts = np.concatenate([np.arange(1.0, 5000.0), rng.uniform(0.1, 1e9, 5000)])
+    compiled = np.array([kernels.log(c) for c in counts])
+    assert compiled.tobytes() == fmath.log(counts).tobytes()
