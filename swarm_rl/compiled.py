@@ -120,38 +120,82 @@ class CompiledCore:
         self._learner = (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats)
         self._out = self._buffers(batch.size)
         self._method_name = config.method.name
-
-    def act(self, obs: object) -> Command:
-        """`RobotBatch.act` for this batch, compiled."""
-        batch = self.batch
-        tick, ranges, kinds, pose, carrying = batch._check(obs)
-        heading = np.asarray(obs.neighbour_heading, dtype=np.float64)
-        u = batch.streams.next()
-        b = batch.size
-        command = (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
-        out = self._out
-        m = self._kernel(
-            tick,
-            batch.learning,
-            ranges,
-            np.ascontiguousarray(kinds, dtype=np.uint8),
-            np.ascontiguousarray(heading),
-            np.ascontiguousarray(pose, dtype=np.float64),
-            np.ascontiguousarray(carrying),
-            u,
+        self._bound = (
             self._radius,
-            self._fp,
-            self._ip,
+            fp,
+            ip,
             self._centres,
             self._weights,
             self._foraging,
             self._book,
             self._learner,
+        )
+        self._entry = None
+        b = batch.size
+        self._sensor_shape, self._pose_shape, self._row_shape = (b, 8), (b, 3), (b,)
+
+    def act(self, obs: object) -> Command:
+        """`RobotBatch.act` for this batch, compiled."""
+        batch = self.batch
+        tick, arrays = self._inputs(obs)
+        b = batch.size
+        command = (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
+        out = self._out
+        args = (
+            tick,
+            batch.learning,
+            *arrays,
+            batch.streams.next(),
+            *self._bound,
             command,
             out,
         )
+        m = self._call(args)
         batch.decisions = None if m == 0 else self._decisions(tick, m, out)
         return Command(linear=command[0], angular=command[1], led=command[2])
+
+    def _call(self, args: tuple) -> int:
+        """The kernel; from the second tick on its compiled entry point for these types.
+
+        numba's dispatcher finds the compiled version from the arguments' types at
+        every call, about 5 us for these 18 arguments; the types never change
+        (`_inputs` fixes each array's dtype and layout), so the version found on
+        the first call is called directly afterwards.
+        """
+        if self._entry is not None:
+            return self._entry(*args)
+        m = self._kernel(*args)
+        types = tuple(self._kernel.typeof_pyval(a) for a in args)
+        compiled = self._kernel.overloads.get(types)
+        self._entry = getattr(compiled, "entry_point", None)
+        return m
+
+    def _inputs(self, obs: object) -> tuple[int, tuple]:
+        """The tick and the kernel's observation arrays, checked as `RobotBatch._check` does
+        (which runs, and raises its error, when something is off)."""
+        batch = self.batch
+        ranges = np.ascontiguousarray(obs.ranges, dtype=np.float32)
+        kinds = np.ascontiguousarray(obs.kinds, dtype=np.uint8)
+        heading = np.ascontiguousarray(obs.neighbour_heading, dtype=np.float64)
+        pose = np.ascontiguousarray(obs.pose, dtype=np.float64)
+        carrying = np.ascontiguousarray(obs.carrying, dtype=np.bool_)
+        tick = int(obs.tick)
+        expected = tick * batch._dt
+        time = obs.time
+        if not isinstance(time, float):
+            time = float(np.ravel(time)[0])
+        sensors = self._sensor_shape
+        if (
+            ranges.shape != sensors
+            or kinds.shape != sensors
+            or heading.shape != sensors
+            or np.shape(obs.neighbour_state) != sensors
+            or pose.shape != self._pose_shape
+            or carrying.shape != self._row_shape
+            or abs(time - expected) > 1e-6 * max(1.0, expected)
+        ):
+            batch._check(obs)  # raises
+        return tick, (ranges, kinds, heading, pose, carrying)
 
     def _decisions(self, tick: int, m: int, out: tuple) -> Decisions:
         """The record of the M stages the kernel began (its buffers are the record's)."""

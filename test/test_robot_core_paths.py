@@ -161,3 +161,17 @@ def test_scalar_atan2_and_log_are_fmaths_bits() -> None:
     counts = np.concatenate([np.arange(1.0, 5000.0), rng.uniform(0.1, 1e9, 5000)])
     compiled = np.array([kernels.log(c) for c in counts])
     assert compiled.tobytes() == fmath.log(counts).tobytes()
+
+
+def test_the_compiled_path_checks_observations_as_the_python_path() -> None:
+    from swarm_rl.testing import scripted_observation
+
+    geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
+    for core in ("python", "compiled"):
+        robots = RobotBatch(RobotConfig(), geometry, [1, 1], [0, 1], core=core)
+        with pytest.raises(ValueError, match=r"must be \(2, 8\)"):
+            robots.act(scripted_observation(0, 3))
+        wrong_time = scripted_observation(4, 2)
+        wrong_time.time = 0.7
+        with pytest.raises(ValueError, match="does not match the robot's control period"):
+            robots.act(wrong_time)
