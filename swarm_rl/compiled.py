@@ -1,22 +1,27 @@
-"""The compiled path of `RobotBatch.act`: the whole tick in one numba pass (`swarm_rl.kernels`).
+"""The compiled paths of `RobotBatch.act` (numba, `swarm_rl.kernels`).
 
-`RobotBatch(..., core=...)` picks the path: ``python`` runs the numpy
-reference (every method, including those registered from outside),
-``compiled`` the kernel (an error when the batch's method has none), ``auto``
-(the default) the kernel when there is one and numba imports, else numpy.
-Both paths give the same commands, decisions, learner tables and stage
-counters to the bit (`test/test_robot_core_paths.py`, `bench/digest.py`).
+`RobotBatch(..., core=...)` picks the implementation: ``python`` runs the numpy
+reference; ``compiled`` and ``auto`` (the default) a compiled one, the numpy
+path only when numba does not import (``compiled`` then raises). Every path
+gives the same commands, decisions, learner tables and stage counters, to the
+bit (`test/test_robot_core_paths.py`, `bench/digest.py`).
 
-Compiled so far: the modular method with float arithmetic, under every
-reading the configuration offers (binary and extended states, bonus_scale
-range and std, council sigma_unit deg and step, credit executed and vote,
-clear_vote sector and heading, rewards delta, omega and ei, avoidance.end and
-collision_ends, learning on and off). The other methods, and the modular
-method with ``ucb.arithmetic: fixed``, run the numpy path.
+- `OnePassCore` (``batch.core == "compiled"``): the modular method with float
+  arithmetic, under every reading the configuration offers (binary and
+  extended states, bonus_scale range and std, council sigma_unit deg and step,
+  credit executed and vote, clear_vote sector and heading, rewards delta,
+  omega and ei, avoidance.end and collision_ends, learning on and off): the
+  whole tick, stages included, in one pass over the rows.
+- `TwoPassCore` (``batch.core == "hybrid"``): every other method, the
+  modular method with ``ucb.arithmetic: fixed`` and the methods registered from
+  outside: sensing, stage bookkeeping and the home headings compiled, then the
+  method's numpy stage path (`RobotBatch._begin_stages`) for the rows whose
+  stage begins, then steering and control compiled.
 
-The kernel works in place on the batch's own arrays (the stage book, the
+The kernels work in place on the batch's own arrays (the stage book, the
 learner's tables, the foraging arrays), so `counters`, `learner_arrays`,
-save, load and resume see one state whichever path runs.
+save, load and resume see one state whichever path runs. The observation's
+pose is read as float64 (the world's and the ROS messages' type).
 """
 
 from __future__ import annotations
@@ -37,45 +42,38 @@ CORES = ("auto", "compiled", "python")
 """The values of `RobotBatch`'s ``core`` keyword."""
 
 
-def unsupported(batch: RobotBatch) -> str | None:
-    """Why `batch` cannot run the compiled path, or None when it can."""
+def one_pass(batch: RobotBatch) -> bool:
+    """Whether `batch`'s method has a whole-tick kernel (modular, float arithmetic)."""
     method = batch.method
-    if type(method) is not ModularMethod:
-        return f"method {batch.config.method.name!r} has no compiled path (only modular has)"
-    if method.fixed is not None:
-        return "ucb.arithmetic 'fixed' has no compiled path (only 'float' has)"
-    try:
-        import numba  # noqa: F401
-    except ImportError:  # pragma: no cover - numba is a dependency
-        return "numba is not installed"
-    return None
+    return type(method) is ModularMethod and method.fixed is None
 
 
-def select(batch: RobotBatch, core: str) -> CompiledCore | None:
+def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
     """The compiled core for `batch` under ``core`` (auto, compiled, python), or None."""
     if core not in CORES:
         raise ValueError(f"core must be one of {CORES}, got {core!r}")
     if core == "python":
         return None
-    reason = unsupported(batch)
-    if reason is None:
-        return CompiledCore(batch)
-    if core == "compiled":
-        raise ValueError(f"core 'compiled': {reason}; use core 'auto' or 'python'")
-    return None
+    try:
+        import numba  # noqa: F401
+    except ImportError as error:  # pragma: no cover - numba is a dependency
+        if core == "compiled":
+            raise ValueError(f"core 'compiled' needs numba ({error})") from error
+        return None
+    return OnePassCore(batch) if one_pass(batch) else TwoPassCore(batch)
 
 
-class CompiledCore:
-    """The kernel's arguments for one batch, bound once: parameters and the batch's arrays."""
+class _Core:
+    """What both compiled paths bind once per batch: parameters, the batch's arrays."""
+
+    name = ""
 
     def __init__(self, batch: RobotBatch) -> None:
-        from . import kernels
+        from . import kernels as k
 
-        self._kernel = kernels.modular_tick
-        self._buffers = kernels.decision_buffers
         self.batch = batch
-        config, method = batch.config, batch.method
-        fc, k = config.foraging, kernels
+        config = batch.config
+        fc = config.foraging
         fp = np.zeros(14)
         fp[k.F_DT] = batch._dt
         fp[k.F_WANDER_P] = batch._wander_p
@@ -87,9 +85,6 @@ class CompiledCore:
         fp[k.F_GAIN] = fc.heading_gain
         fp[k.F_W_MAX] = batch._w_max
         fp[k.F_CRUISE] = fc.cruise_speed
-        learner = method.learner
-        fp[k.F_RATE] = learner.rate
-        fp[k.F_EXPLORATION] = learner.exploration
         fp[k.F_ALPHA] = config.reward.alpha
         fp[k.F_BETA] = config.reward.beta
         ip = np.zeros(10, dtype=np.int64)
@@ -98,16 +93,10 @@ class CompiledCore:
         ip[k.I_END_WHEN_CLEAR] = batch._end_when_clear
         ip[k.I_C_UNTIL_FREE] = batch._c_until_free
         ip[k.I_EXTENDED] = batch._extended
-        ip[k.I_STD] = learner.rate_stats is not None
-        ip[k.I_EXECUTED] = config.council.credit == "executed"
         ip[k.I_REWARD] = k.REWARD_KINDS[config.reward.kind]
-        ip[k.I_PER_TIME] = method.per_time
-        ip[k.I_SECTOR_VOTE] = config.council.clear_vote == "sector"
         self._fp, self._ip = fp, ip
         self._radius = np.float32(batch._radius)  # the readings are compared at float32
         self._centres = np.ascontiguousarray(batch.geometry.base_centres, dtype=np.float64)
-        self._weights = np.ascontiguousarray(method.kernel, dtype=np.float64)
-        book = batch._book
         self._foraging = (
             batch._started,
             batch._target,
@@ -115,60 +104,9 @@ class CompiledCore:
             batch._avoid_end,
             batch._hold_end,
         )
-        self._book = (book.stage, book.stage_start, book.clear_tick, book.previous, book.totals)
-        stats = learner.rate_stats if learner.rate_stats is not None else np.zeros((1, 3))
-        self._learner = (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats)
-        self._out = self._buffers(batch.size)
-        self._method_name = config.method.name
-        self._bound = (
-            self._radius,
-            fp,
-            ip,
-            self._centres,
-            self._weights,
-            self._foraging,
-            self._book,
-            self._learner,
-        )
-        self._entry = None
         b = batch.size
         self._sensor_shape, self._pose_shape, self._row_shape = (b, 8), (b, 3), (b,)
-
-    def act(self, obs: object) -> Command:
-        """`RobotBatch.act` for this batch, compiled."""
-        batch = self.batch
-        tick, arrays = self._inputs(obs)
-        b = batch.size
-        command = (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
-        out = self._out
-        args = (
-            tick,
-            batch.learning,
-            *arrays,
-            batch.streams.next(),
-            *self._bound,
-            command,
-            out,
-        )
-        m = self._call(args)
-        batch.decisions = None if m == 0 else self._decisions(tick, m, out)
-        return Command(linear=command[0], angular=command[1], led=command[2])
-
-    def _call(self, args: tuple) -> int:
-        """The kernel; from the second tick on its compiled entry point for these types.
-
-        numba's dispatcher finds the compiled version from the arguments' types at
-        every call, about 5 us for these 18 arguments; the types never change
-        (`_inputs` fixes each array's dtype and layout), so the version found on
-        the first call is called directly afterwards.
-        """
-        if self._entry is not None:
-            return self._entry(*args)
-        m = self._kernel(*args)
-        types = tuple(self._kernel.typeof_pyval(a) for a in args)
-        compiled = self._kernel.overloads.get(types)
-        self._entry = getattr(compiled, "entry_point", None)
-        return m
+        self._commands = lambda: (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
 
     def _inputs(self, obs: object) -> tuple[int, tuple]:
         """The tick and the kernel's observation arrays, checked as `RobotBatch._check` does
@@ -197,6 +135,70 @@ class CompiledCore:
             batch._check(obs)  # raises
         return tick, (ranges, kinds, heading, pose, carrying)
 
+
+class OnePassCore(_Core):
+    """The modular method's whole tick in one kernel (`kernels.modular_tick`)."""
+
+    name = "compiled"
+
+    def __init__(self, batch: RobotBatch) -> None:
+        from . import kernels as k
+
+        super().__init__(batch)
+        config, method = batch.config, batch.method
+        learner = method.learner
+        self._fp[k.F_RATE] = learner.rate
+        self._fp[k.F_EXPLORATION] = learner.exploration
+        ip = self._ip
+        ip[k.I_STD] = learner.rate_stats is not None
+        ip[k.I_EXECUTED] = config.council.credit == "executed"
+        ip[k.I_PER_TIME] = method.per_time
+        ip[k.I_SECTOR_VOTE] = config.council.clear_vote == "sector"
+        book = batch._book
+        stats = learner.rate_stats if learner.rate_stats is not None else np.zeros((1, 3))
+        self._kernel = k.modular_tick
+        self._entry = None
+        self._buffers = k.decision_buffers
+        self._out = self._buffers(batch.size)
+        self._method_name = config.method.name
+        self._bound = (
+            self._radius,
+            self._fp,
+            ip,
+            self._centres,
+            np.ascontiguousarray(method.kernel, dtype=np.float64),
+            self._foraging,
+            (book.stage, book.stage_start, book.clear_tick, book.previous, book.totals),
+            (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats),
+        )
+
+    def act(self, obs: object) -> Command:
+        """`RobotBatch.act` for this batch, compiled."""
+        batch = self.batch
+        tick, arrays = self._inputs(obs)
+        command = self._commands()
+        out = self._out
+        args = (tick, batch.learning, *arrays, batch.streams.next(), *self._bound, command, out)
+        m = self._call(args)
+        batch.decisions = None if m == 0 else self._decisions(tick, m, out)
+        return Command(linear=command[0], angular=command[1], led=command[2])
+
+    def _call(self, args: tuple) -> int:
+        """The kernel; from the second tick on its compiled entry point for these types.
+
+        numba's dispatcher finds the compiled version from the arguments' types at
+        every call, about 5 us for these 18 arguments; the types never change
+        (`_inputs` fixes each array's dtype and layout), so the version found on
+        the first call is called directly afterwards.
+        """
+        if self._entry is not None:
+            return self._entry(*args)
+        kernel = self._kernel
+        m = kernel(*args)
+        compiled = kernel.overloads.get(tuple(kernel.typeof_pyval(a) for a in args))
+        self._entry = getattr(compiled, "entry_point", None)
+        return m
+
     def _decisions(self, tick: int, m: int, out: tuple) -> Decisions:
         """The record of the M stages the kernel began (its buffers are the record's)."""
         batch = self.batch
@@ -224,3 +226,63 @@ class CompiledCore:
             previous_productive_time=out[10],
             previous_reward=out[11],
         )
+
+
+class TwoPassCore(_Core):
+    """Sense and steer compiled (`kernels.sense_tick`, `steer_tick`), the stages in numpy."""
+
+    name = "hybrid"
+
+    def __init__(self, batch: RobotBatch) -> None:
+        from . import kernels as k
+
+        super().__init__(batch)
+        b = batch.size
+        self._sense, self._steer = k.sense_tick, k.steer_tick
+        self._block = np.zeros((b, 8), dtype=bool)
+        self._wall = np.zeros((b, 8), dtype=bool)
+        self._starts = np.zeros(b, dtype=bool)
+        self._home = np.zeros(b)
+
+    def act(self, obs: object) -> Command:
+        """`RobotBatch.act` for this batch: two compiled passes around the numpy stage path."""
+        batch = self.batch
+        tick, (ranges, kinds, _, pose, carrying) = self._inputs(obs)
+        u = batch.streams.next()
+        masks = (self._block, self._wall, self._starts)
+        m = self._sense(
+            tick,
+            ranges,
+            kinds,
+            pose,
+            self._radius,
+            self._ip,
+            self._centres,
+            self._foraging,
+            batch._book.clear_tick,
+            masks,
+            self._home,
+        )
+        batch.decisions = None
+        if m:
+            rows = self._starts.nonzero()[0]
+            # exactly what the numpy path hands the method (its kinds as given)
+            theta = pose[:, 2]
+            raw_kinds = np.asarray(obs.kinds)
+            batch._begin_stages(
+                rows, tick, obs, self._block, ranges, raw_kinds, carrying, theta, self._home, u
+            )
+        command = self._commands()
+        self._steer(
+            tick,
+            pose,
+            carrying,
+            u,
+            self._wall,
+            self._home,
+            self._fp,
+            self._ip,
+            self._foraging,
+            command,
+        )
+        return Command(linear=command[0], angular=command[1], led=command[2])

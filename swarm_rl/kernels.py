@@ -27,7 +27,7 @@ from numba import njit
 
 from swarm_contracts import fmath
 
-__all__ = ["atan2", "log", "modular_tick", "warm_up"]
+__all__ = ["atan2", "log", "modular_tick", "sense_tick", "steer_tick", "warm_up"]
 
 SENSORS = 8
 STEP = np.pi / 4.0  # swarm_rl.states.STEP
@@ -322,6 +322,63 @@ def _stage(b, m, tick, learning, block, heading, u, fp, ip, weights, book, learn
     return action * STEP
 
 
+@njit(cache=True, inline="always")
+def _sense(b, tick, ranges, kinds, radius, ip, avoiding, avoid_end, clear_tick, block, wall):
+    """Steps 1-2 of row b: blocked sensors and walls (8,) bool, the action's end, C's end.
+
+    Returns whether row b begins a stage.
+    """
+    any_block = False
+    for i in range(SENSORS):
+        near = ranges[b, i] <= radius
+        block[i] = near and kinds[b, i] == 1
+        wall[i] = near and kinds[b, i] == 2
+        any_block |= block[i]
+    busy = avoiding[b] and tick < avoid_end[b]
+    if ip[I_END_WHEN_CLEAR]:
+        busy = busy and any_block
+    avoiding[b] = busy
+    in_collision = (any_block or busy) if ip[I_C_UNTIL_FREE] else any_block
+    if clear_tick[b] < 0 and not in_collision:
+        clear_tick[b] = tick
+    return any_block and not busy
+
+
+@njit(cache=True, inline="always")
+def _steer_control(b, tick, theta, carrying, u, wall, home, fp, ip, foraging, command):
+    """Steps 4-5 of row b (RobotBatch._steer, _control): the target heading and the command.
+
+    `home` is the heading to the nearest base, rad, read only where the robot is free
+    and carrying.
+    """
+    _, target, avoiding, _, hold_end = foraging
+    linear, angular, led = command
+    free = not avoiding[b] and tick >= hold_end[b]
+    wander = free and u[0] < fp[F_WANDER_P] and not carrying
+    turn = u[1] * fp[F_TWO_WANDER] - fp[F_WANDER]
+    goal = target[b] + turn * (1.0 if wander else 0.0)
+    if free and carrying:
+        goal = home
+    if free and (wall[0] or wall[1] or wall[7]):
+        goal = theta + _PI + u[1] * fp[F_TWO_SPREAD] - fp[F_SPREAD]
+        hold_end[b] = tick + ip[I_ESCAPE_TICKS]
+    target[b] = _wrap(goal)
+    error = _wrap(target[b] - theta)
+    w_max = fp[F_W_MAX]
+    angular[b] = min(max(fp[F_GAIN] * error, -w_max), w_max)
+    linear[b] = fp[F_CRUISE] if abs(error) <= fp[F_TURN_LIMIT] else 0.0
+    led[b] = 3 if avoiding[b] else (2 if carrying else 1)
+
+
+@njit(cache=True, inline="always")
+def _start(pose, target, started):
+    """The first tick: every target heading is the robot's heading."""
+    if not started[0]:
+        for b in range(pose.shape[0]):
+            target[b] = pose[b, 2]
+        started[0] = True
+
+
 @njit(cache=True)
 def modular_tick(
     tick,  # int, this observation's tick
@@ -345,37 +402,23 @@ def modular_tick(
 ):
     """One tick of B modular (float) robots in place; returns M, the stages begun."""
     started, target, avoiding, avoid_end, hold_end = foraging
-    linear, angular, led = command
-    b_rows = pose.shape[0]
-    if not started[0]:
-        for b in range(b_rows):
-            target[b] = pose[b, 2]
-        started[0] = True
+    _start(pose, target, started)
     block = np.empty(SENSORS, np.bool_)
     wall = np.empty(SENSORS, np.bool_)
     heading = np.empty(SENSORS)
     work = (np.empty(SENSORS, np.int64), np.empty(SENSORS), np.empty(SENSORS), np.empty(SENSORS))
     clear_tick = book[2]
     m = 0
-    for b in range(b_rows):
+    for b in range(pose.shape[0]):
         theta = pose[b, 2]
-        any_block = False
-        for i in range(SENSORS):
-            near = ranges[b, i] <= radius
-            block[i] = near and kinds[b, i] == 1
-            wall[i] = near and kinds[b, i] == 2
-            any_block |= block[i]
-            # the sensed robot's heading at float32 precision, NaN where not blocked
-            h = np.float64(np.float32(neighbour_heading[b, i]))
-            heading[i] = h if block[i] else _NAN
-        busy = avoiding[b] and tick < avoid_end[b]
-        if ip[I_END_WHEN_CLEAR]:
-            busy = busy and any_block
-        avoiding[b] = busy
-        in_collision = (any_block or busy) if ip[I_C_UNTIL_FREE] else any_block
-        if clear_tick[b] < 0 and not in_collision:
-            clear_tick[b] = tick
-        if any_block and not busy:
+        starts = _sense(
+            b, tick, ranges, kinds, radius, ip, avoiding, avoid_end, clear_tick, block, wall
+        )
+        if starts:
+            for i in range(SENSORS):
+                # the sensed robot's heading at float32 precision, NaN where not blocked
+                h = np.float64(np.float32(neighbour_heading[b, i]))
+                heading[i] = h if block[i] else _NAN
             turn = _stage(
                 b,
                 m,
@@ -397,24 +440,41 @@ def modular_tick(
             avoid_end[b] = tick + ip[I_ACTION_TICKS]
             hold_end[b] = tick
             target[b] = _wrap(theta + turn)
-        # steer (RobotBatch._steer)
-        free = not avoiding[b] and tick >= hold_end[b]
-        wander = free and u[b, 0] < fp[F_WANDER_P] and not carrying[b]
-        turn = u[b, 1] * fp[F_TWO_WANDER] - fp[F_WANDER]
-        goal = target[b] + turn * (1.0 if wander else 0.0)
-        if free and carrying[b]:
-            goal = _home(pose[b, 0], pose[b, 1], centres)
-        if free and (wall[0] or wall[1] or wall[7]):
-            goal = theta + _PI + u[b, 1] * fp[F_TWO_SPREAD] - fp[F_SPREAD]
-            hold_end[b] = tick + ip[I_ESCAPE_TICKS]
-        target[b] = _wrap(goal)
-        # control (RobotBatch._control)
-        error = _wrap(target[b] - theta)
-        w_max = fp[F_W_MAX]
-        angular[b] = min(max(fp[F_GAIN] * error, -w_max), w_max)
-        linear[b] = fp[F_CRUISE] if abs(error) <= fp[F_TURN_LIMIT] else 0.0
-        led[b] = 3 if avoiding[b] else (2 if carrying[b] else 1)
+        homing = carrying[b] and not avoiding[b] and tick >= hold_end[b]
+        home = _home(pose[b, 0], pose[b, 1], centres) if homing else 0.0
+        _steer_control(b, tick, theta, carrying[b], u[b], wall, home, fp, ip, foraging, command)
     return m
+
+
+@njit(cache=True)
+def sense_tick(tick, ranges, kinds, pose, radius, ip, centres, foraging, clear_tick, masks, home):
+    """Pass 1 of the other methods' tick (their stage runs in numpy between the passes).
+
+    ranges (B, 8) float32 m, kinds (B, 8) uint8, pose (B, 3); fills `masks`
+    (blocked (B, 8), wall (B, 8), starts (B,) bool) and `home` (B,) rad, the
+    heading to each robot's nearest base; returns M, the rows beginning a stage.
+    """
+    started, target, avoiding, avoid_end, _ = foraging
+    _start(pose, target, started)
+    block, wall, starts = masks
+    m = 0
+    for b in range(pose.shape[0]):
+        starts[b] = _sense(
+            b, tick, ranges, kinds, radius, ip, avoiding, avoid_end, clear_tick, block[b], wall[b]
+        )
+        if starts[b]:
+            m += 1
+        home[b] = _home(pose[b, 0], pose[b, 1], centres)
+    return m
+
+
+@njit(cache=True)
+def steer_tick(tick, pose, carrying, u, wall, home, fp, ip, foraging, command):
+    """Pass 2 of the other methods' tick: steer and control every row (see `sense_tick`)."""
+    for b in range(pose.shape[0]):
+        _steer_control(
+            b, tick, pose[b, 2], carrying[b], u[b], wall[b], home[b], fp, ip, foraging, command
+        )
 
 
 def warm_up() -> None:

@@ -99,10 +99,9 @@ class RobotBatch:
         robot_ids: (B,) each row's robot index in its world (its stream is
             ``swarm_contracts.seeding.robot_stream(seed, id)``).
         learning: learning phase (True) or frozen greedy evaluation (False).
-        core: which implementation runs the tick (`swarm_rl.compiled`): "auto" (the
-            compiled one when the method has it, else numpy), "compiled" (an error
-            when the method has none) or "python" (the numpy reference). Every path
-            gives the same bits.
+        core: which implementation runs the tick (`swarm_rl.compiled`): "auto" (compiled,
+            numpy when numba does not import), "compiled" (an error without numba) or
+            "python" (the numpy reference). Every path gives the same bits.
     """
 
     def __init__(
@@ -142,8 +141,9 @@ class RobotBatch:
         self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
         self._compiled = compiled.select(self, core)
-        self.core = "python" if self._compiled is None else "compiled"
-        """The implementation that runs `act`: "compiled" or "python"."""
+        self.core = "python" if self._compiled is None else self._compiled.name
+        """The implementation that runs `act` (`swarm_rl.compiled`): "compiled" (the whole
+        tick), "hybrid" (compiled around the method's numpy stage path) or "python"."""
 
     @classmethod
     def for_worlds(

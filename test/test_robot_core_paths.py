@@ -42,6 +42,16 @@ READINGS = [
     },
     {"reward.alpha": 0.5, "reward.beta": 2.0, "ucb.exploration": 0.3, "ucb.rate": 0.25},
 ]
+# the methods whose stages stay in numpy between two compiled passes (core "hybrid")
+HYBRID = [
+    {"method.name": "random"},
+    {"method.name": "dynamic_window"},
+    {"method.name": "r_learning"},
+    {"method.name": "q_learning_ct", "reward.kind": "omega"},
+    {"method.name": "r_learning_algorithmic"},
+    {"ucb.arithmetic": "fixed"},
+    {"ucb.arithmetic": "fixed", "council.sigma_unit": "step", "method.state": "extended"},
+]
 
 
 def _config(overrides: dict) -> RobotConfig:
@@ -78,7 +88,9 @@ def _same_state(python: RobotBatch, compiled: RobotBatch) -> None:
         _same(getattr(counters_p, field.name), getattr(counters_c, field.name), field.name)
 
 
-def _run(overrides: dict, arena: str = "arena1", robots: int = 16, worlds: int = 2) -> int:
+def _run(
+    overrides: dict, arena: str = "arena1", robots: int = 16, worlds: int = 2, core="compiled"
+) -> int:
     """Both paths side by side on one world batch; returns the stages begun."""
     from sim_world import WorldBatch, load_world_config
 
@@ -90,7 +102,7 @@ def _run(overrides: dict, arena: str = "arena1", robots: int = 16, worlds: int =
     obs, _ = world.reset(seeds=seeds)
     python = RobotBatch.for_worlds(config, geometry, seeds, robots, core="python")
     compiled = RobotBatch.for_worlds(config, geometry, seeds, robots, core="compiled")
-    assert (python.core, compiled.core) == ("python", "compiled")
+    assert (python.core, compiled.core) == ("python", core)
     for tick in range(TICKS):
         if tick == TICKS // 2:
             python.learning = compiled.learning = False
@@ -106,9 +118,15 @@ def test_compiled_and_python_paths_agree(overrides: dict) -> None:
     assert _run(overrides) > 50  # enough stages to exercise close, learn and decide
 
 
+@pytest.mark.parametrize("overrides", HYBRID, ids=lambda o: ",".join(map(str, o.values())))
+def test_hybrid_and_python_paths_agree(overrides: dict) -> None:
+    assert _run(overrides, core="hybrid") > 50
+
+
 def test_two_bases_and_a_robot_alone_agree() -> None:
     _run({}, arena="arena3", robots=24, worlds=1)
     _run({"method.state": "extended"}, arena="arena2", robots=1, worlds=1)
+    _run({"method.name": "r_learning_algorithmic"}, "arena3", robots=24, worlds=1, core="hybrid")
 
 
 def test_a_run_resumes_across_the_paths(tmp_path) -> None:
@@ -135,19 +153,15 @@ def test_a_run_resumes_across_the_paths(tmp_path) -> None:
     _same_state(reference, resumed)
 
 
-@pytest.mark.parametrize(
-    "overrides",
-    [{"method.name": "random"}, {"method.name": "r_learning"}, {"ucb.arithmetic": "fixed"}],
-)
-def test_without_a_compiled_path_auto_runs_numpy_and_compiled_refuses(overrides: dict) -> None:
-    config = _config(overrides)
+def test_the_core_keyword() -> None:
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
-    assert RobotBatch(config, geometry, [1], [0]).core == "python"
-    with pytest.raises(ValueError, match="no compiled path"):
-        RobotBatch(config, geometry, [1], [0], core="compiled")
+    for overrides, compiled in (({}, "compiled"), ({"method.name": "random"}, "hybrid")):
+        config = _config(overrides)
+        assert RobotBatch(config, geometry, [1], [0]).core == compiled
+        assert RobotBatch(config, geometry, [1], [0], core="compiled").core == compiled
+        assert RobotBatch(config, geometry, [1], [0], core="python").core == "python"
     with pytest.raises(ValueError, match="core must be one of"):
         RobotBatch(RobotConfig(), geometry, [1], [0], core="numba")
-    assert RobotBatch(RobotConfig(), geometry, [1], [0]).core == "compiled"
 
 
 def test_scalar_atan2_and_log_are_fmaths_bits() -> None:
