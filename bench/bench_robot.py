@@ -17,15 +17,23 @@ Prints, with the command line and the machine:
    side by side in one run, --worlds worlds of 36 robots batched, learning:
    robot-steps/s of world + robots (a sweep's work) and of the robot core
    alone (recorded observations), the best of 3 alternating repeats, and the
-   ratio fixed / float (target: at least 0.90).
+   ratio fixed / float (target: at least 0.90);
+6. the robot core's numpy path against its compiled path (issue 15), side by
+   side in one run: the robot core alone on recorded observations of 1 world
+   and of --worlds worlds of 36 robots, and one robot's `act` timed alone (a
+   ROS controller: row 0 of a 36-robot world), CPU us per tick, the best of 3
+   alternating repeats.
+
+Parts 1-5 run the core `--core` picks (auto: compiled where the method has it).
 
 Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 3000]
-       [--scaling-only | --arithmetic-only]
+       [--core auto|compiled|python] [--scaling-only | --arithmetic-only | --cores-only]
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 import time
 from pathlib import Path
@@ -41,8 +49,10 @@ from sim_world import WorldBatch, load_world_config
 from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.testing import select_rows
 
 ROBOTS = 36
+CORE = "auto"  # --core
 TWELVE_HOURS = 12 * 3600 * 10  # ticks at 10 Hz
 
 
@@ -60,7 +70,7 @@ def setup(
     world = WorldBatch(world_config, robots, worlds)
     seeds = list(range(worlds))
     obs, _ = world.reset(seeds=seeds)
-    batch = RobotBatch.for_worlds(config, geometry, seeds, robots, learning=learning)
+    batch = RobotBatch.for_worlds(config, geometry, seeds, robots, learning=learning, core=CORE)
     return world, batch, obs, config, geometry, seeds
 
 
@@ -122,7 +132,7 @@ def robot_alone(method: str, arena: str, worlds: int, ticks: int) -> None:
         obs, _ = world.step(robots.act(obs))
     best = np.inf
     for _ in range(3):
-        fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS)
+        fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, core=CORE)
         start = time.process_time()
         for o in recorded:
             fresh.act(o)
@@ -163,7 +173,7 @@ def arithmetic(arena: str, worlds: int, ticks: int, repeats: int = 3) -> None:
                 recorded.append(obs)
                 obs, _ = world.step(robots.act(obs))
             both[mode] = min(both[mode], time.process_time() - cpu)
-            fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS)
+            fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, core=CORE)
             cpu = time.process_time()
             for o in recorded:
                 fresh.act(o)
@@ -180,6 +190,55 @@ def arithmetic(arena: str, worlds: int, ticks: int, repeats: int = 3) -> None:
         )
 
 
+def _best(make, recorded: list, repeats: int, cores=("python", "compiled")) -> dict:
+    """Best CPU s of `repeats` alternating replays of `recorded` per core, fresh robots each."""
+    best = {core: np.inf for core in cores}
+    for _ in range(repeats):
+        for core in cores:
+            robots = make(core=core)
+            robots.act(recorded[0])  # the first call loads the compiled kernel
+            cpu = time.process_time()
+            for obs in recorded[1:]:
+                robots.act(obs)
+            best[core] = min(best[core], time.process_time() - cpu)
+    return {core: seconds / (len(recorded) - 1) for core, seconds in best.items()}
+
+
+def cores(method: str, arena: str, worlds: int, ticks: int, repeats: int = 3) -> None:
+    """Part 6 (module docstring): the numpy path against the compiled path."""
+    print(f"robot core, numpy path vs compiled path, {method}, learning (CPU time, best of "
+          f"{repeats} alternating runs):")  # fmt: skip
+    print("                         python us/tick  compiled us/tick  python / compiled")
+    for count, length in ((1, ticks), (worlds, max(300, ticks // worlds))):
+        world, robots, obs, config, geometry, seeds = setup(method, arena, count)
+        recorded = []
+        for _ in range(length):
+            recorded.append(obs)
+            obs, _ = world.step(robots.act(obs))
+        best = _best(
+            functools.partial(RobotBatch.for_worlds, config, geometry, seeds, ROBOTS),
+            recorded,
+            repeats,
+        )
+        label = f"{count} world(s) x {ROBOTS}"
+        print(
+            f"  {label:22s} {best['python'] * 1e6:15.1f}  {best['compiled'] * 1e6:16.1f}"
+            f"  {best['python'] / best['compiled']:17.1f}"
+        )
+        if count == 1:  # a controller: robot 0 of this world, a batch of one
+            alone = [select_rows(o, [0]) for o in recorded]
+            best = _best(
+                functools.partial(RobotBatch, config, geometry, seeds[:1], [0]),
+                alone,
+                repeats,
+            )
+            print(
+                f"  {'one robot alone (act)':22s} {best['python'] * 1e6:15.1f}  "
+                f"{best['compiled'] * 1e6:16.1f}  {best['python'] / best['compiled']:17.1f}"
+                "   (target: compiled <= 10 us)"
+            )
+
+
 def main(args: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--method", default="modular")
@@ -189,8 +248,16 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--full-12h", action="store_true", help="run the 12 hours in full")
     parser.add_argument("--scaling-only", action="store_true", help="only part 4")
     parser.add_argument("--arithmetic-only", action="store_true", help="only part 5")
+    parser.add_argument("--cores-only", action="store_true", help="only part 6")
+    parser.add_argument("--core", default="auto", choices=("auto", "compiled", "python"))
     opts = parser.parse_args(args)
+    global CORE
+    CORE = opts.core
     print(describe())
+    print(f"robot core (parts 1-5): {opts.core}")
+    if opts.cores_only:
+        cores(opts.method, opts.arena, opts.worlds, opts.ticks)
+        return 0
     if opts.arithmetic_only:
         arithmetic(opts.arena, opts.worlds, opts.ticks)
         return 0
@@ -212,6 +279,7 @@ def main(args: list[str] | None = None) -> int:
         )
     scaling(opts.method, opts.arena, opts.ticks)
     arithmetic(opts.arena, opts.worlds, max(300, opts.ticks // opts.worlds))
+    cores(opts.method, opts.arena, opts.worlds, opts.ticks)
     return 0
 
 

@@ -478,46 +478,60 @@ def steer_tick(tick, pose, carrying, u, wall, home, fp, ip, foraging, command):
 
 
 def warm_up() -> None:
-    """Compile (or load from the cache) the kernels for the argument types a batch uses."""
+    """Compile the kernels (or load them from the cache) for the types a batch passes."""
     b = 2
+    ranges = np.full((b, 8), np.inf, dtype=np.float32)
+    kinds = np.zeros((b, 8), dtype=np.uint8)
+    pose, carrying, u = np.zeros((b, 3)), np.zeros(b, dtype=bool), np.zeros((b, 6))
+    fp, ip, centres = np.ones(14), np.zeros(10, dtype=np.int64), np.zeros((1, 2))
+    i8 = np.int64
+    foraging = (
+        np.zeros(1, bool),
+        np.zeros(b),
+        np.zeros(b, bool),
+        np.zeros(b, i8),
+        np.zeros(b, i8),
+    )
+    book = (
+        np.zeros(b, i8),
+        np.zeros(b, i8),
+        np.zeros(b, i8),
+        np.zeros((b, 20), i8),
+        np.zeros((b, 4)),
+    )
+    learner = (
+        np.zeros((b, 8, 2, 8)),
+        np.zeros((b, 8, 2, 8), i8),
+        np.zeros(b),
+        np.zeros(b),
+        np.zeros((b, 3)),
+    )
+    command = (np.zeros(b), np.zeros(b), np.zeros(b, np.uint8))
+    radius = np.float32(0.04)
     modular_tick(
         0,
         True,
-        np.full((b, 8), np.inf, dtype=np.float32),
-        np.zeros((b, 8), dtype=np.uint8),
+        ranges,
+        kinds,
         np.zeros((b, 8)),
-        np.zeros((b, 3)),
-        np.zeros(b, dtype=bool),
-        np.zeros((b, 6)),
-        np.float32(0.04),
-        np.ones(14),
-        np.zeros(10, dtype=np.int64),
-        np.zeros((1, 2)),
+        pose,
+        carrying,
+        u,
+        radius,
+        fp,
+        ip,
+        centres,
         np.ones((8, 8)),
-        (
-            np.zeros(1, bool),
-            np.zeros(b),
-            np.zeros(b, bool),
-            np.zeros(b, np.int64),
-            np.zeros(b, np.int64),
-        ),
-        (
-            np.zeros(b, np.int64),
-            np.zeros(b, np.int64),
-            np.zeros(b, np.int64),
-            np.zeros((b, 20), np.int64),
-            np.zeros((b, 4)),
-        ),
-        (
-            np.zeros((b, 8, 2, 8)),
-            np.zeros((b, 8, 2, 8), np.int64),
-            np.zeros(b),
-            np.zeros(b),
-            np.zeros((b, 3)),
-        ),
-        (np.zeros(b), np.zeros(b), np.zeros(b, np.uint8)),
+        foraging,
+        book,
+        learner,
+        command,
         decision_buffers(b),
     )
+    masks = (np.zeros((b, 8), bool), np.zeros((b, 8), bool), np.zeros(b, bool))
+    home = np.zeros(b)
+    sense_tick(0, ranges, kinds, pose, radius, ip, centres, foraging, book[2], masks, home)
+    steer_tick(0, pose, carrying, u, masks[1], home, fp, ip, foraging, command)
 
 
 def decision_buffers(b: int) -> tuple:

@@ -37,6 +37,6 @@ def test_second_setup_run_changes_nothing() -> None:
     )
     assert _snapshot(prefix) == before
     steps = [line for line in second.stdout.splitlines() if "up to date" in line]
-    assert len(steps) == 4, (  # packages, tf2_msgs, swarm_msgs, the project
+    assert len(steps) == 5, (  # packages, tf2_msgs, swarm_msgs, the project, compiled core
         f"a step redid its work:\n{second.stdout}\n(first run:\n{first.stdout})"
     )

@@ -8,7 +8,10 @@
 #   3. the interface package msg_defs/ (swarm_msgs) generated and built into
 #      that venv;
 #   4. this project installed into it, with its ament index
-#      markers and ros2-run executables.
+#      markers and ros2-run executables;
+#   5. the robot core's compiled kernels (swarm_rl/kernels.py, numba) built
+#      into their caches, for the installed copy and this checkout, so that
+#      no controller or sweep compiles them (several seconds) on its first tick.
 # Each step remembers a hash of its inputs and is skipped when they did not
 # change, so a second run takes seconds. Safe to re-run at any time.
 set -euo pipefail
@@ -138,5 +141,17 @@ else
         --force-reinstall "$root" 2> >(grep -v "^WARNING: Location 'file:" >&2)
     rm -rf "$root/build/lib" "$root/build/bdist."* "$root"/*.egg-info
     echo "$proj_hash" > "$stamps/project"
+fi
+# ---- 5. the compiled robot core's caches -------------------------------------
+# numba keys a cache on its source file's path and time stamp: the installed copy
+# (new after every install) and this checkout each have their own.
+warm_hash=$(digest "$stamps/project" "$root/swarm_rl/kernels.py" "$stamps/requirements")
+if fresh kernels "$warm_hash"; then
+    say "compiled robot core up to date"
+else
+    say "compiling the robot core's kernels (swarm_rl/kernels.py)"
+    (cd / && "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
+    (cd "$root" && PYTHONPATH=$root "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
+    echo "$warm_hash" > "$stamps/kernels"
 fi
 say "done: activate with 'source ${venv/#$root\//}/bin/activate'; run the tests with tools/test.sh"
