@@ -18,6 +18,9 @@ Tick order, per robot (all rows at once, as arrays):
    the collision radius ahead turns them back at a random angle);
 5. a heading controller turns the target heading into (linear, angular),
    and the LEDs show searching (1), carrying (2) or avoiding (3).
+
+The code below is the numpy reference; `swarm_rl.compiled` runs the same tick,
+to the bit, in numba kernels (``core``: auto, compiled, python).
 """
 
 from __future__ import annotations

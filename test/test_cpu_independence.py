@@ -108,12 +108,30 @@ _SIMULATION = [
     *sorted((ROOT / "swarm_rl" / "fixedpoint").glob("*.py")),
 ]
 _NOT_SIMULATION = {"render.py", "fmath.py", "testing.py"}
+_COMPILED = [ROOT / "sim_world" / "kernels.py", ROOT / "swarm_rl" / "kernels.py"]
+"""The numba kernels (the world's and the robot core's): simulation modules too."""
 _DISPATCHED = re.compile(
     r"\bnp\.(exp|expm1|log|log1p|log2|log10|sin|cos|tan|arcsin|arccos|arctan|arctan2|hypot"
     r"|sinh|cosh|tanh|power|dot|matmul|einsum|angle)\b"
     r"|\bmath\.(exp|log|sin|cos|tan|atan|atan2|asin|acos|hypot|pow)\b"
     r"| @ "
 )
+
+
+def test_the_compiled_kernels_are_checked() -> None:
+    assert all(path in _SIMULATION and path.name not in _NOT_SIMULATION for path in _COMPILED)
+
+
+def test_compiled_robot_core_scalars_have_fmaths_bits() -> None:
+    """swarm_rl.kernels' atan2 and log (one scalar, compiled) are fmath's, to the bit."""
+    from swarm_rl import kernels
+
+    rng = np.random.default_rng(7)
+    y, x = rng.normal(size=(2, 5000))
+    compiled = np.array([kernels.atan2(a, b) for a, b in zip(y, x, strict=True)])
+    assert compiled.tobytes() == fmath.atan2(y, x).tobytes()
+    counts = np.arange(1.0, 3000.0)
+    assert np.array([kernels.log(c) for c in counts]).tobytes() == fmath.log(counts).tobytes()
 
 
 def test_no_dispatched_math_in_the_simulation() -> None:
