@@ -15,7 +15,11 @@ ones it adds sequentially are added in sequence. `atan2` and `log` are
 and `test/test_robot_core_paths.py` check the bits against the numpy path.
 
 The compiled cache lives beside this file (``cache=True``); `tools/setup.sh`
-fills it at install (`warm_up`).
+fills it at install (`warm_up`). numba checks a cache against the time stamp
+of the cached function's own file only: the kernels are one module for that
+reason, and the fmath constants they read (frozen into the compiled code) call
+for touching this file, or clearing ``__pycache__/kernels.*``, when fmath's
+series change.
 """
 
 from __future__ import annotations
