@@ -536,6 +536,9 @@ def warm_up() -> None:
     home = np.zeros(b)
     sense_tick(0, ranges, kinds, pose, radius, ip, centres, foraging, book[2], masks, home)
     steer_tick(0, pose, carrying, u, masks[1], home, fp, ip, foraging, command)
+    from . import draws  # the robots' random draws, compiled
+
+    draws.fill(np.zeros((b, 8), dtype=np.uint64), np.full(b, 6), 0, np.zeros((4, b, 6)))
 
 
 def decision_buffers(b: int) -> tuple:

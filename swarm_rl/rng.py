@@ -44,8 +44,22 @@ class RobotStreams:
         self.ticks = 0
         """Ticks consumed so far (the whole random state)."""
         self._loaded = -1
+        self._compiled: tuple | None = None
+
+    def use_compiled(self) -> None:
+        """Fill the blocks with `swarm_rl.draws.fill` (numba), the same draws ~4x faster."""
+        from . import draws
+
+        words = draws.entropy_words(self._keys)
+        if words is not None:
+            self._compiled = (draws.fill, *words)
 
     def _fill(self, block: int) -> None:
+        if self._compiled is not None and block < 2**32:
+            fill, entropy, lengths = self._compiled
+            fill(entropy, lengths, block, self._block)
+            self._loaded = block
+            return
         for row, key in enumerate(self._keys):
             child = np.random.SeedSequence(key.entropy, spawn_key=(*key.spawn_key, block))
             self._block[:, row] = np.random.default_rng(child).random((BLOCK_TICKS, PER_TICK))

@@ -144,6 +144,8 @@ class RobotBatch:
         self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
         self._compiled = compiled.select(self, core)
+        if self._compiled is not None:
+            self.streams.use_compiled()
         self.core = "python" if self._compiled is None else self._compiled.name
         """The implementation that runs `act` (`swarm_rl.compiled`): "compiled" (the whole
         tick), "hybrid" (compiled around the method's numpy stage path) or "python"."""

@@ -189,3 +189,18 @@ def test_the_compiled_path_checks_observations_as_the_python_path() -> None:
         wrong_time.time = 0.7
         with pytest.raises(ValueError, match="does not match the robot's control period"):
             robots.act(wrong_time)
+
+
+def test_compiled_draws_are_numpys() -> None:
+    """swarm_rl.draws.fill: SeedSequence, PCG64 and random of numpy, to the bit."""
+    from swarm_rl.rng import BLOCK_TICKS, RobotStreams
+
+    seeds = np.array([0, 5, 2**40 + 3, 2**62 + 17, 123456789, 7])
+    ids = np.array([0, 3, 35, 719, 5, 2**33])
+    plain, compiled = RobotStreams(seeds, ids), RobotStreams(seeds, ids)
+    compiled.use_compiled()
+    assert compiled._compiled is not None
+    for ticks in (0, 3, BLOCK_TICKS - 1, BLOCK_TICKS, 5 * BLOCK_TICKS + 9):
+        plain.seek(ticks)
+        compiled.seek(ticks)
+        assert plain.next().tobytes() == compiled.next().tobytes()

@@ -9,7 +9,7 @@
 #      that venv;
 #   4. this project installed into it, with its ament index
 #      markers and ros2-run executables;
-#   5. the robot core's compiled kernels (swarm_rl/kernels.py, numba) built
+#   5. the robot core's compiled kernels (swarm_rl/kernels.py, draws.py) built
 #      into their caches, for the installed copy and this checkout, so that
 #      no controller or sweep compiles them (several seconds) on its first tick.
 # Each step remembers a hash of its inputs and is skipped when they did not
@@ -145,11 +145,11 @@ fi
 # ---- 5. the compiled robot core's caches -------------------------------------
 # numba keys a cache on its source file's path and time stamp: the installed copy
 # (new after every install) and this checkout each have their own.
-warm_hash=$(digest "$stamps/project" "$root/swarm_rl/kernels.py" "$stamps/requirements")
+warm_hash=$(digest "$stamps/project" "$root"/swarm_rl/{kernels,draws}.py "$stamps/requirements")
 if fresh kernels "$warm_hash"; then
     say "compiled robot core up to date"
 else
-    say "compiling the robot core's kernels (swarm_rl/kernels.py)"
+    say "compiling the robot core's kernels (swarm_rl/kernels.py, draws.py)"
     (cd / && "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
     (cd "$root" && PYTHONPATH=$root "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
     echo "$warm_hash" > "$stamps/kernels"
