@@ -105,34 +105,30 @@ class _Core:
             batch._hold_end,
         )
         b = batch.size
-        self._sensor_shape, self._pose_shape, self._row_shape = (b, 8), (b, 3), (b,)
-        self._commands = lambda: (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
+        self._sensor_shapes, self._pose_shape, self._row_shape = ((b, 8),) * 4, (b, 3), (b,)
+        self._dt = batch._dt
 
     def _inputs(self, obs: object) -> tuple[int, tuple]:
         """The tick and the kernel's observation arrays, checked as `RobotBatch._check` does
         (which runs, and raises its error, when something is off)."""
-        batch = self.batch
         ranges = np.ascontiguousarray(obs.ranges, dtype=np.float32)
         kinds = np.ascontiguousarray(obs.kinds, dtype=np.uint8)
         heading = np.ascontiguousarray(obs.neighbour_heading, dtype=np.float64)
         pose = np.ascontiguousarray(obs.pose, dtype=np.float64)
         carrying = np.ascontiguousarray(obs.carrying, dtype=np.bool_)
         tick = int(obs.tick)
-        expected = tick * batch._dt
+        expected = tick * self._dt
         time = obs.time
         if not isinstance(time, float):
             time = float(np.ravel(time)[0])
-        sensors = self._sensor_shape
+        shapes = (ranges.shape, kinds.shape, heading.shape, np.shape(obs.neighbour_state))
         if (
-            ranges.shape != sensors
-            or kinds.shape != sensors
-            or heading.shape != sensors
-            or np.shape(obs.neighbour_state) != sensors
+            shapes != self._sensor_shapes
             or pose.shape != self._pose_shape
             or carrying.shape != self._row_shape
             or abs(time - expected) > 1e-6 * max(1.0, expected)
         ):
-            batch._check(obs)  # raises
+            self.batch._check(obs)  # raises
         return tick, (ranges, kinds, heading, pose, carrying)
 
 
@@ -176,23 +172,22 @@ class OnePassCore(_Core):
         """`RobotBatch.act` for this batch, compiled."""
         batch = self.batch
         tick, arrays = self._inputs(obs)
-        command = self._commands()
+        b = batch.size
+        command = (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
         out = self._out
         args = (tick, batch.learning, *arrays, batch.streams.next(), *self._bound, command, out)
-        m = self._call(args)
+        m = self._entry(*args) if self._entry is not None else self._call(args)
         batch.decisions = None if m == 0 else self._decisions(tick, m, out)
         return Command(linear=command[0], angular=command[1], led=command[2])
 
     def _call(self, args: tuple) -> int:
-        """The kernel; from the second tick on its compiled entry point for these types.
+        """The first tick's kernel call; `act` calls its compiled entry point afterwards.
 
         numba's dispatcher finds the compiled version from the arguments' types at
         every call, about 5 us for these 18 arguments; the types never change
         (`_inputs` fixes each array's dtype and layout), so the version found on
         the first call is called directly afterwards.
         """
-        if self._entry is not None:
-            return self._entry(*args)
         kernel = self._kernel
         m = kernel(*args)
         compiled = kernel.overloads.get(tuple(kernel.typeof_pyval(a) for a in args))
@@ -272,7 +267,8 @@ class TwoPassCore(_Core):
             batch._begin_stages(
                 rows, tick, obs, self._block, ranges, raw_kinds, carrying, theta, self._home, u
             )
-        command = self._commands()
+        b = batch.size
+        command = (np.empty(b), np.empty(b), np.empty(b, dtype=np.uint8))
         self._steer(
             tick,
             pose,
