@@ -10,12 +10,14 @@ bit (`test/test_robot_core_paths.py`, `bench/digest.py`).
   arithmetic, under every reading the configuration offers (binary and
   extended states, bonus_scale range and std, council sigma_unit deg and step,
   credit executed and vote, clear_vote sector and heading, rewards delta,
-  omega and ei, avoidance.end and collision_ends, learning on and off): the
-  whole tick, stages included, in one pass over the rows.
-- `TwoPassCore` (``batch.core == "hybrid"``): every other method, the
-  modular method with ``ucb.arithmetic: fixed`` and the methods registered from
-  outside: sensing, stage bookkeeping and the home headings compiled, then the
-  method's numpy stage path (`RobotBatch._begin_stages`) for the rows whose
+  omega and ei, avoidance.end and collision_ends, learning on and off), and
+  the random and dynamic-window methods: the whole tick, stages included, in
+  one pass over the rows.
+- `TwoPassCore` (``batch.core == "hybrid"``): the other methods (R-learning,
+  CT Q-learning, R-learning over algorithms, the modular method with
+  ``ucb.arithmetic: fixed``, the methods registered from outside): sensing,
+  stage bookkeeping and the home headings compiled, then the method's numpy
+  stage path (`RobotBatch._begin_stages`) for the rows whose
   stage begins, then steering and control compiled.
 
 The kernels work in place on the batch's own arrays (the stage book, the
@@ -32,7 +34,7 @@ import numpy as np
 
 from swarm_contracts.types import Command
 
-from .methods import ModularMethod
+from .methods import DynamicWindowMethod, ModularMethod, RandomMethod
 from .records import Decisions
 
 if TYPE_CHECKING:
@@ -43,9 +45,12 @@ CORES = ("auto", "compiled", "python")
 
 
 def one_pass(batch: RobotBatch) -> bool:
-    """Whether `batch`'s method has a whole-tick kernel (modular, float arithmetic)."""
+    """Whether `batch`'s method has a whole-tick kernel (modular with float arithmetic,
+    random, dynamic window)."""
     method = batch.method
-    return type(method) is ModularMethod and method.fixed is None
+    if type(method) is ModularMethod:
+        return method.fixed is None
+    return type(method) in (RandomMethod, DynamicWindowMethod)
 
 
 def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
@@ -74,7 +79,7 @@ class _Core:
         self.batch = batch
         config = batch.config
         fc = config.foraging
-        fp = np.zeros(14)
+        fp = np.zeros(15)
         fp[k.F_DT] = batch._dt
         fp[k.F_WANDER_P] = batch._wander_p
         fp[k.F_TWO_WANDER] = 2.0 * batch._wander_turn
@@ -87,7 +92,7 @@ class _Core:
         fp[k.F_CRUISE] = fc.cruise_speed
         fp[k.F_ALPHA] = config.reward.alpha
         fp[k.F_BETA] = config.reward.beta
-        ip = np.zeros(10, dtype=np.int64)
+        ip = np.zeros(11, dtype=np.int64)
         ip[k.I_ACTION_TICKS] = batch._action_ticks
         ip[k.I_ESCAPE_TICKS] = batch._escape_ticks
         ip[k.I_END_WHEN_CLEAR] = batch._end_when_clear
@@ -133,7 +138,8 @@ class _Core:
 
 
 class OnePassCore(_Core):
-    """The modular method's whole tick in one kernel (`kernels.modular_tick`)."""
+    """The whole tick in one kernel (`kernels.modular_tick`): modular (float), random and
+    dynamic window."""
 
     name = "compiled"
 
@@ -142,16 +148,26 @@ class OnePassCore(_Core):
 
         super().__init__(batch)
         config, method = batch.config, batch.method
-        learner = method.learner
-        self._fp[k.F_RATE] = learner.rate
-        self._fp[k.F_EXPLORATION] = learner.exploration
         ip = self._ip
-        ip[k.I_STD] = learner.rate_stats is not None
-        ip[k.I_EXECUTED] = config.council.credit == "executed"
-        ip[k.I_PER_TIME] = method.per_time
-        ip[k.I_SECTOR_VOTE] = config.council.clear_vote == "sector"
+        ip[k.I_METHOD] = k.METHODS[method.name]
+        self._fp[k.F_CLEARANCE] = config.avoidance.dynamic_window_clearance
         book = batch._book
-        stats = learner.rate_stats if learner.rate_stats is not None else np.zeros((1, 3))
+        if ip[k.I_METHOD] == k.METHODS["modular"]:
+            learner = method.learner
+            self._fp[k.F_RATE] = learner.rate
+            self._fp[k.F_EXPLORATION] = learner.exploration
+            ip[k.I_STD] = learner.rate_stats is not None
+            ip[k.I_EXECUTED] = config.council.credit == "executed"
+            ip[k.I_PER_TIME] = method.per_time
+            ip[k.I_SECTOR_VOTE] = config.council.clear_vote == "sector"
+            stats = learner.rate_stats if learner.rate_stats is not None else np.zeros((1, 3))
+            tables = (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats)
+            weights = np.ascontiguousarray(method.kernel, dtype=np.float64)
+        else:  # no learner: tables of the right types, never read
+            counts = np.zeros((1, 8, 2, 8), dtype=np.int64)
+            tables = (np.zeros((1, 8, 2, 8)), counts, np.zeros(1), np.zeros(1), np.zeros((1, 3)))
+            weights = np.ones((8, 8))
+        self._votes = ip[k.I_METHOD] == k.METHODS["modular"]  # else the record has none
         self._kernel = k.modular_tick
         self._entry = None
         self._buffers = k.decision_buffers
@@ -162,10 +178,10 @@ class OnePassCore(_Core):
             self._fp,
             ip,
             self._centres,
-            np.ascontiguousarray(method.kernel, dtype=np.float64),
+            weights,
             self._foraging,
             (book.stage, book.stage_start, book.clear_tick, book.previous, book.totals),
-            (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats),
+            tables,
         )
 
     def act(self, obs: object) -> Command:
@@ -212,7 +228,7 @@ class OnePassCore(_Core):
             stage=out[1],
             sensor_state=out[2],
             full_state=out[3],
-            votes=out[4],
+            votes=out[4] if self._votes else None,
             distribution=out[5],
             action=out[6],
             robots_in_collision=out[7],

@@ -59,7 +59,7 @@ _BIG = np.finfo(np.float64).max  # np.nan_to_num's value for inf
     F_EXPLORATION,
     F_ALPHA,
     F_BETA,
-) = range(14)
+) = range(14)  # and F_CLEARANCE
 # the integer parameters `ip`, by index
 (
     I_ACTION_TICKS,
@@ -72,8 +72,13 @@ _BIG = np.finfo(np.float64).max  # np.nan_to_num's value for inf
     I_REWARD,
     I_PER_TIME,
     I_SECTOR_VOTE,
-) = range(10)
+    I_METHOD,
+) = range(11)
 REWARD_KINDS = {"delta": 0, "omega": 1, "ei": 2}
+METHODS = {"modular": 0, "random": 1, "dynamic_window": 2}
+"""The methods `modular_tick` decides for (ip[I_METHOD])."""
+F_CLEARANCE = 14  # avoidance.dynamic_window_clearance, m
+_DW_ORDER = np.array([0, 1, 7, 2, 6, 3, 5, 4])  # swarm_rl.actions: nearest straight ahead first
 # columns of StageBook.previous (swarm_rl.stages)
 _FULL, _ACTION, _GREEDY, _N = 2 * SENSORS, 2 * SENSORS + 1, 2 * SENSORS + 2, 2 * SENSORS + 3
 
@@ -230,14 +235,67 @@ def _scale(b, ip, exploration, rate_min, rate_max, rate_stats):
     return (spread if spread > 0 else 1.0) * exploration
 
 
+@njit(cache=True, inline="always")
+def _window(ranges, clearance):
+    """actions.dynamic_window for one row: the free sector nearest ahead, else the widest."""
+    widest, room = _DW_ORDER[0], ranges[_DW_ORDER[0]]
+    for j in range(SENSORS):
+        sensor = _DW_ORDER[j]
+        if ranges[sensor] > clearance:
+            return sensor
+        if ranges[sensor] > room:
+            widest, room = sensor, ranges[sensor]
+    return widest
+
+
 @njit(cache=True)
-def _stage(b, m, tick, learning, block, heading, u, fp, ip, weights, book, learner, out, work):
+def _decide_modular(b, m, learning, block, u, fp, ip, weights, learner, out, work):
+    """ModularMethod.decide for row b: the blocked sensors' learners vote, the council
+    samples; the votes and distribution go to `work` and row m of `out`."""
+    values, counts, rate_min, rate_max, rate_stats = learner
+    d_sensor, d_dist = out[2], out[5]
+    votes, score, fused, cdf = work
+    bits = np.int64(u[4] * 16777216.0)  # the method's uniforms are columns 2..5
+    scale = _scale(b, ip, fp[F_EXPLORATION], rate_min, rate_max, rate_stats)
+    for i in range(SENSORS):
+        votes[i] = i if ip[I_SECTOR_VOTE] else 0
+        if block[i]:
+            offset = (bits >> (3 * i)) & 7
+            votes[i] = _choose(
+                values, counts, b, i, d_sensor[m, i], offset, not learning, scale, score
+            )
+    for a in range(SENSORS):  # a reduction over the votes' axis: in sequence
+        f = weights[votes[0], a]
+        for i in range(1, SENSORS):
+            f += weights[votes[i], a]
+        fused[a] = f
+    total = ((fused[0] + fused[1]) + (fused[2] + fused[3])) + (
+        (fused[4] + fused[5]) + (fused[6] + fused[7])
+    )  # numpy's pairwise sum of 8
+    acc = 0.0
+    for a in range(SENSORS):
+        d_dist[m, a] = fused[a] / total
+        acc = d_dist[m, a] if a == 0 else acc + d_dist[m, a]
+        cdf[a] = acc
+    target = u[5] * cdf[SENSORS - 1]
+    action = 0
+    for a in range(SENSORS):
+        if cdf[a] <= target:
+            action += 1
+    action = min(action, SENSORS - 1)
+    return action
+
+
+@njit(cache=True)
+def _stage(
+    b, m, tick, learning, block, heading, ranges, u, fp, ip, weights, book, learner, out, work
+):
     """Close, learn, decide and begin the stage of row b; its decision goes to row m of `out`."""
     stage, stage_start, clear_tick, previous, totals = book
     values, counts, rate_min, rate_max, rate_stats = learner
     d_rows, d_stage, d_sensor, d_full, d_votes, d_dist, d_action, d_n, d_valid = out[:9]
     d_c, d_p, d_r = out[9:]
-    votes, score, fused, cdf = work
+    votes = work[0]
     # the states (swarm_rl.states) and n, from the float32 readings
     full, blocked, same = 0, 0, 0
     for i in range(SENSORS):
@@ -269,7 +327,7 @@ def _stage(b, m, tick, learning, block, heading, u, fp, ip, weights, book, learn
         totals[b, 1] += c
         totals[b, 2] += p
         totals[b, 3] += value
-        if learning:
+        if learning and ip[I_METHOD] == 0:
             utility = -value if ip[I_REWARD] == 2 else value
             sample = utility / (length * dt) if ip[I_PER_TIME] else utility
             _learn(b, previous[b], sample, fp, ip, values, counts, rate_min, rate_max, rate_stats)
@@ -277,35 +335,19 @@ def _stage(b, m, tick, learning, block, heading, u, fp, ip, weights, book, learn
     d_c[m] = c if valid else _NAN
     d_p[m] = p if valid else _NAN
     d_r[m] = value if valid else _NAN
-    # decide (ModularMethod.decide): the blocked sensors' learners vote, the council samples
-    bits = np.int64(u[4] * 16777216.0)  # the method's uniforms are columns 2..5
-    scale = _scale(b, ip, fp[F_EXPLORATION], rate_min, rate_max, rate_stats)
-    for i in range(SENSORS):
-        votes[i] = i if ip[I_SECTOR_VOTE] else 0
-        if block[i]:
-            offset = (bits >> (3 * i)) & 7
-            votes[i] = _choose(
-                values, counts, b, i, d_sensor[m, i], offset, not learning, scale, score
-            )
-    for a in range(SENSORS):  # a reduction over the votes' axis: in sequence
-        f = weights[votes[0], a]
-        for i in range(1, SENSORS):
-            f += weights[votes[i], a]
-        fused[a] = f
-    total = ((fused[0] + fused[1]) + (fused[2] + fused[3])) + (
-        (fused[4] + fused[5]) + (fused[6] + fused[7])
-    )  # numpy's pairwise sum of 8
-    acc = 0.0
-    for a in range(SENSORS):
-        d_dist[m, a] = fused[a] / total
-        acc = d_dist[m, a] if a == 0 else acc + d_dist[m, a]
-        cdf[a] = acc
-    target = u[5] * cdf[SENSORS - 1]
-    action = 0
-    for a in range(SENSORS):
-        if cdf[a] <= target:
-            action += 1
-    action = min(action, SENSORS - 1)
+    method = ip[I_METHOD]
+    if method == 0:
+        action = _decide_modular(b, m, learning, block, u, fp, ip, weights, learner, out, work)
+    elif method == 1:  # RandomMethod: offsets_from_uniform of the method's second uniform
+        action = min(np.int64(u[3] * 8.0), SENSORS - 1)
+        for a in range(SENSORS):
+            d_dist[m, a] = 1.0 / SENSORS
+            votes[a] = 0
+    else:  # DynamicWindowMethod (actions.dynamic_window), the readings at float32
+        action = _window(ranges, np.float32(fp[F_CLEARANCE]))
+        for a in range(SENSORS):
+            d_dist[m, a] = 1.0 if a == action else 0.0
+            votes[a] = 0
     # record, then begin (StageBook.begin)
     d_rows[m] = b
     d_stage[m] = stage[b]
@@ -318,7 +360,7 @@ def _stage(b, m, tick, learning, block, heading, u, fp, ip, weights, book, learn
         previous[b, SENSORS + i] = votes[i]
     previous[b, _FULL] = full
     previous[b, _ACTION] = action
-    previous[b, _GREEDY] = 1
+    previous[b, _GREEDY] = 0 if method == 1 else 1
     previous[b, _N] = n
     stage[b] += 1
     stage_start[b] = tick
@@ -394,8 +436,8 @@ def modular_tick(
     carrying,  # (B,) bool
     u,  # (B, 6) this tick's uniforms
     radius,  # float32 collision radius, m
-    fp,  # (14,) float64 parameters, F_*
-    ip,  # (10,) int64 parameters, I_*
+    fp,  # (15,) float64 parameters, F_*
+    ip,  # (11,) int64 parameters, I_*
     centres,  # (K, 2) bases' centres, m
     weights,  # (8, 8) the council's kernel
     foraging,  # (started (1,), target (B,), avoiding (B,), avoid_end (B,), hold_end (B,))
@@ -404,7 +446,8 @@ def modular_tick(
     command,  # out: (linear (B,) m/s, angular (B,) rad/s, led (B,) uint8)
     out,  # out: the decisions' 12 arrays (B, ...), rows m filled in order
 ):
-    """One tick of B modular (float) robots in place; returns M, the stages begun."""
+    """One tick of B robots in place (modular float, random or dynamic window, ip[I_METHOD]);
+    returns M, the stages begun."""
     started, target, avoiding, avoid_end, hold_end = foraging
     _start(pose, target, started)
     block = np.empty(SENSORS, np.bool_)
@@ -430,6 +473,7 @@ def modular_tick(
                 learning,
                 block,
                 heading,
+                ranges[b],
                 u[b],
                 fp,
                 ip,
@@ -487,7 +531,7 @@ def warm_up() -> None:
     ranges = np.full((b, 8), np.inf, dtype=np.float32)
     kinds = np.zeros((b, 8), dtype=np.uint8)
     pose, carrying, u = np.zeros((b, 3)), np.zeros(b, dtype=bool), np.zeros((b, 6))
-    fp, ip, centres = np.ones(14), np.zeros(10, dtype=np.int64), np.zeros((1, 2))
+    fp, ip, centres = np.ones(15), np.zeros(11, dtype=np.int64), np.zeros((1, 2))
     i8 = np.int64
     foraging = (
         np.zeros(1, bool),

@@ -41,11 +41,12 @@ READINGS = [
         "reward.kind": "ei",
     },
     {"reward.alpha": 0.5, "reward.beta": 2.0, "ucb.exploration": 0.3, "ucb.rate": 0.25},
+    {"method.name": "random"},
+    {"method.name": "dynamic_window"},
+    {"method.name": "dynamic_window", "avoidance.dynamic_window_clearance": 0.03},
 ]
 # the methods whose stages stay in numpy between two compiled passes (core "hybrid")
 HYBRID = [
-    {"method.name": "random"},
-    {"method.name": "dynamic_window"},
     {"method.name": "r_learning"},
     {"method.name": "q_learning_ct", "reward.kind": "omega"},
     {"method.name": "r_learning_algorithmic"},
@@ -155,7 +156,7 @@ def test_a_run_resumes_across_the_paths(tmp_path) -> None:
 
 def test_the_core_keyword() -> None:
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
-    for overrides, compiled in (({}, "compiled"), ({"method.name": "random"}, "hybrid")):
+    for overrides, compiled in (({}, "compiled"), ({"method.name": "r_learning"}, "hybrid")):
         config = _config(overrides)
         assert RobotBatch(config, geometry, [1], [0]).core == compiled
         assert RobotBatch(config, geometry, [1], [0], core="compiled").core == compiled
