@@ -77,6 +77,8 @@ class _Core:
         from . import kernels as k
 
         self.batch = batch
+        self.method = batch.method
+        """The method this core was built for (`RobotBatch` rebuilds it for another)."""
         config = batch.config
         fc = config.foraging
         fp = np.zeros(15)

@@ -143,7 +143,12 @@ class RobotBatch:
         self._w_max = fc.max_angular_speed
         self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
-        self._compiled = compiled.select(self, core)
+        self._core_request = core
+        self._select_core()
+
+    def _select_core(self) -> None:
+        """The implementation for the batch's method (again when `method` was replaced)."""
+        self._compiled = compiled.select(self, self._core_request)
         if self._compiled is not None:
             self.streams.use_compiled()
         self.core = "python" if self._compiled is None else self._compiled.name
@@ -247,7 +252,10 @@ class RobotBatch:
     def act(self, obs: object) -> Command:
         """One control tick: the command (B rows) answering `obs` (an `Observation`)."""
         if self._compiled is not None:
-            return self._compiled.act(obs)
+            if self._compiled.method is not self.method:  # replaced, e.g. by envs.stage
+                self._select_core()
+            if self._compiled is not None:
+                return self._compiled.act(obs)
         tick, ranges, kinds, pose, carrying = self._check(obs)
         u = self.streams.next()
         theta = pose[:, 2]

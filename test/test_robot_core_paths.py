@@ -205,3 +205,28 @@ def test_compiled_draws_are_numpys() -> None:
         plain.seek(ticks)
         compiled.seek(ticks)
         assert plain.next().tobytes() == compiled.next().tobytes()
+
+
+def test_a_method_replaced_after_construction_is_the_one_that_runs() -> None:
+    """swarm_rl.envs.stage sets its own method on a random-method batch: it must decide."""
+    from swarm_rl.methods import RandomMethod
+    from swarm_rl.testing import scripted_observation
+
+    class Ahead(RandomMethod):
+        def decide(self, stage, learning):
+            choice = super().decide(stage, learning)
+            choice.action[:] = 0
+            choice.heading[:] = 0.0
+            return choice
+
+    geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
+    config = _config({"method.name": "random"})
+    robots = RobotBatch(config, geometry, [1] * 6, np.arange(6))
+    assert robots.core == "compiled"
+    robots.method = Ahead(config, 6)
+    actions = []
+    for tick in range(60):
+        robots.act(scripted_observation(tick, 6))
+        if robots.decisions is not None:
+            actions += list(robots.decisions.action)
+    assert robots.core == "hybrid" and actions and set(actions) == {0}
