@@ -1,10 +1,13 @@
-"""The robot core's tick compiled (numba): one pass over the rows for the modular method.
+"""The robot core's tick compiled (numba), row by row.
 
 `modular_tick` carries out `RobotBatch.act`'s tick order (sense, stage
 bookkeeping, close / learn / decide / begin for the rows whose stage begins,
-steer, control) row by row in one loop. Rows are independent (each has its
-own stage book, learner tables and draws), so running a row's whole tick
-before the next row's gives what the array code gives.
+steer, control) in one loop over the rows, for the modular method (float
+arithmetic), the random and the dynamic-window methods. Rows are independent
+(each has its own stage book, learner tables and draws), so running a row's
+whole tick before the next row's gives what the array code gives. For the
+other methods `sense_tick` and `steer_tick` run the parts before and after
+the stages, which stay in numpy (`swarm_rl.compiled.TwoPassCore`).
 
 Every floating-point expression is the numpy path's, operation for operation
 and in the same order: IEEE-754 double without fast-math, so LLVM fuses no

@@ -150,7 +150,8 @@ if fresh kernels "$warm_hash"; then
     say "compiled robot core up to date"
 else
     say "compiling the robot core's kernels (swarm_rl/kernels.py, draws.py)"
-    (cd / && "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
+    # the installed copy: outside the checkout, whatever PYTHONPATH the caller has
+    (cd / && env -u PYTHONPATH "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
     (cd "$root" && PYTHONPATH=$root "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
     echo "$warm_hash" > "$stamps/kernels"
 fi
