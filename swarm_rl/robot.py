@@ -18,6 +18,9 @@ Tick order, per robot (all rows at once, as arrays):
    the collision radius ahead turns them back at a random angle);
 5. a heading controller turns the target heading into (linear, angular),
    and the LEDs show searching (1), carrying (2) or avoiding (3).
+
+The code below is the numpy reference; `swarm_rl.compiled` runs the same tick,
+to the bit, in numba kernels (``core``: auto, compiled, python).
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ import numpy as np
 from swarm_contracts import fmath
 from swarm_contracts.types import Command
 
-from . import persistence
+from . import compiled, persistence
 from .config import RobotConfig
 from .methods import StageInput, make_method
 from .records import Decisions, StageCounters
@@ -101,6 +104,9 @@ class RobotBatch:
         robot_ids: (B,) each row's robot index in its world (its stream is
             ``swarm_contracts.seeding.robot_stream(seed, id)``).
         learning: learning phase (True) or frozen greedy evaluation (False).
+        core: which implementation runs the tick (`swarm_rl.compiled`): "auto" (compiled,
+            numpy when numba does not import), "compiled" (an error without numba) or
+            "python" (the numpy reference). Every path gives the same bits.
     """
 
     def __init__(
@@ -111,6 +117,7 @@ class RobotBatch:
         robot_ids: np.ndarray,
         *,
         learning: bool = True,
+        core: str = "auto",
     ) -> None:
         self.config = config
         self.geometry = geometry
@@ -138,6 +145,17 @@ class RobotBatch:
         self._w_max = fc.max_angular_speed
         self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
+        self._core_request = core
+        self._select_core()
+
+    def _select_core(self) -> None:
+        """The implementation for the batch's method (again when `method` was replaced)."""
+        self._compiled = compiled.select(self, self._core_request)
+        if self._compiled is not None:
+            self.streams.use_compiled()
+        self.core = "python" if self._compiled is None else self._compiled.name
+        """The implementation that runs `act` (`swarm_rl.compiled`): "compiled" (the whole
+        tick), "hybrid" (compiled around the method's numpy stage path) or "python"."""
 
     @classmethod
     def for_worlds(
@@ -148,12 +166,13 @@ class RobotBatch:
         robots: int,
         *,
         learning: bool = True,
+        core: str = "auto",
     ) -> RobotBatch:
         """The robots of len(seeds) worlds of `robots` each, rows world-major."""
         seeds = np.asarray(seeds, dtype=np.int64)
         rows_seed = np.repeat(seeds, robots)
         rows_id = np.tile(np.arange(robots), len(seeds))
-        return cls(config, geometry, rows_seed, rows_id, learning=learning)
+        return cls(config, geometry, rows_seed, rows_id, learning=learning, core=core)
 
     def _init_state(self) -> None:
         b = self.size
@@ -236,6 +255,12 @@ class RobotBatch:
         """One control tick: the command (B rows) answering `obs` (an `Observation`)."""
         if self.geometry is None:
             raise ValueError("robot batch: the arena geometry is not known yet (set `geometry`)")
+        if self._compiled is not None:
+            stale = self._compiled.method is not self.method  # replaced, e.g. by envs.stage
+            if stale or self._compiled.geometry is not self.geometry:  # set by a ROS run
+                self._select_core()
+            if self._compiled is not None:
+                return self._compiled.act(obs)
         tick, ranges, kinds, pose, carrying = self._check(obs)
         u = self.streams.next()
         theta = pose[:, 2]
