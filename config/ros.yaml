@@ -17,3 +17,4 @@ controller:
   policy_out: ""          # learner state to save ("" = never)
   save_period: 60.0       # simulated s between saves; 0 = at exit only
   learning: true
+  core: auto              # robot core: auto | compiled (numba) | python (numpy: less memory, slower)

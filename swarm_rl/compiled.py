@@ -68,6 +68,25 @@ def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
     return OnePassCore(batch) if one_pass(batch) else TwoPassCore(batch)
 
 
+def warm_up(core: str) -> None:
+    """Load the kernels now (from numba's cache, or compile them) unless ``core`` is python.
+
+    For a process that must answer its first tick at once: a ROS controller
+    calls it before it announces itself (about 1.5 s of CPU with the cache).
+    """
+    if core not in CORES:
+        raise ValueError(f"core must be one of {CORES}, got {core!r}")
+    if core == "python":
+        return
+    try:
+        from . import kernels
+    except ImportError as error:  # pragma: no cover - numba is a dependency
+        if core == "compiled":
+            raise ValueError(f"core 'compiled' needs numba ({error})") from error
+        return
+    kernels.warm_up()
+
+
 class _Core:
     """What both compiled paths bind once per batch: parameters, the batch's arrays."""
 

@@ -145,12 +145,13 @@ class RobotBatch:
         self._w_max = fc.max_angular_speed
         self._extended = self.method.per_sensor and config.method.state == "extended"
         self._init_state()
-        self._core_request = core
+        self.core_request = core
+        """The ``core`` asked for (auto, compiled, python); `core` says which one runs."""
         self._select_core()
 
     def _select_core(self) -> None:
         """The implementation for the batch's method (again when `method` was replaced)."""
-        self._compiled = compiled.select(self, self._core_request)
+        self._compiled = compiled.select(self, self.core_request)
         if self._compiled is not None:
             self.streams.use_compiled()
         self.core = "python" if self._compiled is None else self._compiled.name

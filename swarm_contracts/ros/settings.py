@@ -63,6 +63,9 @@ class ControllerNodeConfig(Config):
     """Simulated seconds between saves of policy_out; 0 saves only at exit."""
     learning: bool = True
     """Learning on (tables updated after each stage) or off (greedy, frozen)."""
+    core: Literal["auto", "compiled", "python"] = "auto"
+    """The robot core's implementation: auto (compiled where numba is, else numpy),
+    compiled, or python (numpy only: no numba loaded, less memory, slower)."""
 
 
 class RosFile(Config):

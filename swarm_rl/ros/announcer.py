@@ -141,7 +141,8 @@ def carried_over(brain: RobotBatch) -> RobotBatch:
     from the seed, as in any run's tick 0.
     """
     fresh = RobotBatch(brain.config, brain.geometry, brain.streams.seeds.tolist(),
-                       brain.robot_ids.tolist(), learning=brain.learning)  # fmt: skip
+                       brain.robot_ids.tolist(), learning=brain.learning,
+                       core=brain.core_request)  # fmt: skip
     learned = brain.learner_arrays()
     for name, target in fresh.learner_arrays().items():
         np.copyto(target, learned[name])

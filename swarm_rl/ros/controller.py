@@ -48,6 +48,7 @@ from sim_world.config import load_world_config
 from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
 from swarm_contracts.ros.settings import ControllerNodeConfig, load_ros_config
+from swarm_rl import compiled
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.ros.announcer import Announcer, arena_terms, carried_over
@@ -96,11 +97,15 @@ class ControllerNode(Node):
         self.early = 0  # observations heard before the arena's announcement (dropped)
         self.shared: SharedBrain | None = None
         """Set when this robot thinks in a batch with others (`swarm_rl.ros.hosted`)."""
+        # the kernels loaded before the robot announces itself: its first tick is answered
+        # at once (loading them takes ~1.5 s of CPU, 36 processes on 2 cores ~30 s)
+        compiled.warm_up(self.settings.core)
         if not own_brain:
             self.brain = None
         else:
             self.brain = RobotBatch(  # the geometry comes with the arena's run
                 self.config, None, [self.seed], [self.robot], learning=self.settings.learning,
+                core=self.settings.core,
             )  # fmt: skip
         if self.brain is not None and self.settings.policy_in:
             self.brain.load(self.settings.policy_in)
@@ -308,6 +313,7 @@ def build(options: Any) -> list[ControllerNode]:
         span = f"{hosted[0]}-{hosted[-1]}"
         shared = SharedBrain(
             first.config, first.seed, hosted, learning=first.settings.learning,
+            core=first.settings.core,
             policy_in=(options.policy_in or "").format(robot=span),
             policy_out=(options.policy_out or "").format(robot=span),
         )  # fmt: skip

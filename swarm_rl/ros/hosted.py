@@ -40,9 +40,9 @@ class SharedBrain:
 
     def __init__(
         self, config: Any, seed: int, ids: list[int], *,
-        learning: bool, policy_in: str = "", policy_out: str = "",
+        learning: bool, policy_in: str = "", policy_out: str = "", core: str = "auto",
     ) -> None:  # fmt: skip
-        self.brain = RobotBatch(config, None, [seed] * len(ids), ids, learning=learning)
+        self.brain = RobotBatch(config, None, [seed] * len(ids), ids, learning=learning, core=core)
         self.ids, self.policy_out = ids, policy_out
         self.dt: float | None = None  # the world's tick, s (from the arena, `new_run`)
         self.row_of = {robot: row for row, robot in enumerate(ids)}

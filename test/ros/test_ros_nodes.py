@@ -189,3 +189,29 @@ def test_controllers_take_no_clock_unless_asked_and_then_follow_it(ros_args) -> 
         for node in [*nodes, world]:
             node.destroy_node()
         executor.shutdown(timeout_sec=1.0)
+
+
+CORE_PROBE = """
+import sys
+import rclpy
+from swarm_contracts import configio
+from swarm_contracts.ros.settings import load_ros_config
+from swarm_rl.config import load_robot_config
+from swarm_rl.ros.controller import ControllerNode
+rclpy.init()
+settings = configio.with_overrides(load_ros_config().controller, {"core": sys.argv[1]})
+node = ControllerNode(0, 1, load_robot_config(), settings, "arena1", "")
+# the kernels are loaded before the node announces itself, or not at all (python)
+print(node.brain.core_request, "numba" in sys.modules, "swarm_rl.kernels" in sys.modules)
+node.destroy_node()
+rclpy.shutdown()
+"""
+
+
+@pytest.mark.parametrize(("core", "loaded"), [("python", "False False"), ("auto", "True True")])
+def test_the_controller_core_setting_chooses_numpy_or_warmed_kernels(
+    core: str, loaded: str
+) -> None:
+    done = _run(["-c", CORE_PROBE, core], timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split("\n")[-2] == f"{core} {loaded}", done.stdout
