@@ -20,15 +20,14 @@ whose dt differs from its ``robot.foraging.control_period``. Its ``arena``
 and ``world_config`` parameters serve only the start-up check that its robot
 ids fit that arena (a typo in ``--robot-id`` stops it at once).
 
-Per observation of tick k it runs the robot core once (`RobotBatch.act`, a
-batch of one) and publishes the command for tick k, then a DecisionRecord for
-a collision stage that began. An observation of a tick already answered (the
-arena re-sends when an answer is late) gets the same command again without
-running the robot, so a run stays deterministic.
-
+The node is a thin adapter over a brain (`swarm_rl.ros.brain.Brain`, no
+rclpy): it hands the brain its robot's observations and the arena's runs,
+and publishes the commands and DecisionRecords the brain hands back for its
+robot. A brain holds a `RobotBatch` of K >= 1 robots and acts when the
+observations of all K have arrived; a re-sent observation of a tick already
+answered gets the same command again. One robot per process: a brain of one.
 ``--robots 0-15`` hosts several robots in one process, one node each, all on
-one executor; their brains are one batch (`swarm_rl.ros.hosted`) unless
-``--no-batch``.
+one executor, sharing one brain of 16 (``--no-batch``: a brain of one each).
 """
 
 from __future__ import annotations
@@ -36,7 +35,6 @@ from __future__ import annotations
 import json
 import logging
 import secrets
-import time
 from pathlib import Path
 from typing import Any
 
@@ -49,11 +47,9 @@ from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
 from swarm_contracts.ros.settings import ControllerNodeConfig, load_ros_config
 from swarm_rl.config import RobotConfig, load_robot_config
-from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.ros.announcer import Announcer, arena_terms, carried_over
-from swarm_rl.ros.conversions import command_message, decision_message, observation_from_message
-from swarm_rl.ros.hosted import SharedBrain
-from swarm_rl.ros.thinking import Thinking
+from swarm_rl.robot import ArenaGeometry
+from swarm_rl.ros.announcer import Announcer, arena_terms
+from swarm_rl.ros.brain import Brain
 
 log = logging.getLogger("controller")
 
@@ -65,6 +61,8 @@ class ControllerNode(Node):
     root seed, `config`/`settings` the defaults of the robot's and the node's
     parameters, `arena`/`world_file` the arena its robot id must fit (checked at
     start-up; the geometry the robot uses is the arena node's, `new_run`).
+    With `own_brain` the node thinks in a brain of one of its own; without,
+    `build` gives it the brain it shares with other nodes (`think_in`).
     """
 
     def __init__(
@@ -94,30 +92,23 @@ class ControllerNode(Node):
         """Why this node refused the arena's run ('' while it has not): it then exits 2."""
         self.on_refusal: Any = lambda reason: None  # main: stop the process, naming why
         self.early = 0  # observations heard before the arena's announcement (dropped)
-        self.shared: SharedBrain | None = None
-        """Set when this robot thinks in a batch with others (`swarm_rl.ros.hosted`)."""
-        if not own_brain:
-            self.brain = None
-        else:
-            self.brain = RobotBatch(  # the geometry comes with the arena's run
-                self.config, None, [self.seed], [self.robot], learning=self.settings.learning,
-            )  # fmt: skip
-        if self.brain is not None and self.settings.policy_in:
-            self.brain.load(self.settings.policy_in)
-            log.info("robot %d: learner state loaded from %s", self.robot, self.settings.policy_in)
         ns = topics.namespace(self.robot)
         self.cmd_pub = self.create_publisher(RobotCommand, f"{ns}/command", topics.LOCKSTEP)
         self.decision_pub = self.create_publisher(DecisionRecord, f"{ns}/decision", topics.RECORDS)
         self.create_subscription(
             RobotObservation, f"{ns}/observation", self.on_observation, topics.LOCKSTEP
         )
-        self.last: RobotCommand | None = None
         # refilled every tick (publish copies it out); `sender` tells this running
         # controller from any other one started for the same robot
         self.reply = RobotCommand(sender=secrets.randbits(63) | 1)
-        self.stale = 0
-        self.next_save = self.settings.save_period
-        self.thinking = Thinking()
+        self.brain: Brain | None = None
+        """What this robot thinks in (with others, when hosted); see the module docstring."""
+        if own_brain:
+            self.think_in(Brain(
+                self.config, self.seed, [self.robot], learning=self.settings.learning,
+                policy_in=self.settings.policy_in, policy_out=self.settings.policy_out,
+                save_period=self.settings.save_period,
+            ))  # fmt: skip
         # the handshake: who this is, for the arena and the recorder (swarm_rl.ros.announcer)
         self.announcer = Announcer(
             self, Announce.ROLE_CONTROLLER, [self.robot], self.reply.sender,
@@ -125,16 +116,22 @@ class ControllerNode(Node):
             settings=json.dumps(self.config.model_dump(mode="json")),
         )  # fmt: skip
 
+    def think_in(self, brain: Brain) -> None:
+        """Think in `brain` (its robots include this one); its answers for this robot go out here.
+
+        The brain holds no node: it calls this node's publishers for this robot.
+        """
+        self.brain = brain
+        brain.attach(self.robot, self.reply, self.cmd_pub.publish, self.decision_pub.publish)
+
     def new_run(self, previous: int, msg: Announce) -> bool:
         """A new run id from the arena (`msg`); False when this node refuses the run.
 
         The run's dt and arena geometry are the arena's (`arena_terms`); a dt
         other than the robot's control period is refused (`refusal`, exit 2).
-        After another run id, the arena was restarted: the old run's state
-        goes (the last answer, whose tick the new run counts up to again; the
-        save schedule; the robot's stage, foraging state and random streams);
-        what the robot learned stays (`carried_over`). Then the node announces
-        itself for the new run.
+        After another run id, the arena was restarted: the brain drops the
+        old run's state and keeps what it learned (`Brain.new_run`). Then the
+        node announces itself for the new run.
         """
         try:
             terms = arena_terms(msg)
@@ -147,15 +144,9 @@ class ControllerNode(Node):
             return False
         self.dt, self.geometry = terms.dt, terms.geometry
         if previous:
-            self.last, self.next_save = None, self.settings.save_period
-            if self.brain is not None:
-                self.brain = carried_over(self.brain)
             log.info("robot %d: new run %016x (the arena restarted): its state reset, the "
                      "learned tables kept", self.robot, msg.run)  # fmt: skip
-        if self.brain is not None:
-            self.brain.geometry = terms.geometry
-        if self.shared is not None:
-            self.shared.new_run(msg.run, terms, restarted=bool(previous))
+        self.brain.new_run(msg.run, terms, restarted=bool(previous))
         return True
 
     def _declare(self, name: str, default: Any, description: str) -> Any:
@@ -175,13 +166,7 @@ class ControllerNode(Node):
         return robot
 
     def on_observation(self, msg: RobotObservation) -> None:
-        """Answer one observation (see the module docstring)."""
-        if self.last is not None and msg.tick <= self.last.tick:
-            if msg.tick == self.last.tick:
-                self.cmd_pub.publish(self.last)  # a re-sent observation: same answer
-            else:
-                self.stale += 1
-            return
+        """Hand one observation to the brain (see the module docstring)."""
         if msg.robot_id != self.robot:
             log.warning("robot %d: observation for robot %d ignored", self.robot, msg.robot_id)
             return
@@ -191,40 +176,7 @@ class ControllerNode(Node):
                 log.warning("robot %d: observations before the arena's announcement of its run "
                             "(its dt and geometry) are dropped", self.robot)  # fmt: skip
             return
-        sim_time = msg.tick * self.dt
-        if self.settings.save_period and sim_time >= self.next_save:
-            self.next_save = sim_time + self.settings.save_period
-            self.save()  # the state before this tick: what a restart resumes from
-        if self.shared is not None:
-            self.shared.offer(self.robot, msg)
-            return
-        observation = observation_from_message(msg, self.dt)
-        start = time.thread_time()
-        command = self.brain.act(observation)
-        self.thinking.add(time.thread_time() - start)
-        self.publish_answer(command_message(command, 0, self.robot, msg, self.reply))
-        if self.brain.decisions is not None:
-            for record in self.brain.decisions.records():
-                self.publish_decision(decision_message(record))
-
-    def publish_answer(self, msg: RobotCommand) -> None:
-        """Send this tick's command (and keep it for a re-sent observation)."""
-        self.last = msg
-        self.cmd_pub.publish(msg)
-
-    def publish_decision(self, msg: DecisionRecord) -> None:
-        """Send a decision record."""
-        self.decision_pub.publish(msg)
-
-    def save(self) -> None:
-        """Write the learner (and runtime) state to policy_out, atomically; no-op without one."""
-        if self.shared is not None:
-            if self.shared.nodes[0] is self:  # the batch saves once, through its first robot
-                self.shared.save()
-            return
-        if not self.settings.policy_out:
-            return
-        self.brain.save(self.settings.policy_out)  # atomic: persistence.save renames
+        self.brain.offer(self.robot, msg)
 
 
 def _check_id(arena: str, world_file: str, robot: int) -> None:
@@ -306,13 +258,14 @@ def build(options: Any) -> list[ControllerNode]:
     if batch:
         first = nodes[0]
         span = f"{hosted[0]}-{hosted[-1]}"
-        shared = SharedBrain(
+        brain = Brain(
             first.config, first.seed, hosted, learning=first.settings.learning,
             policy_in=(options.policy_in or "").format(robot=span),
             policy_out=(options.policy_out or "").format(robot=span),
+            save_period=first.settings.save_period,
         )  # fmt: skip
-        for row, node in enumerate(nodes):
-            node.shared, shared.nodes[row] = shared, node
+        for node in nodes:
+            node.think_in(brain)
     return nodes
 
 
@@ -335,14 +288,12 @@ def main(args: list[str] | None = None) -> None:
     try:
         runtime.spin(executor, stop)
     finally:
-        shared = nodes[0].shared
+        brains = list({id(node.brain): node.brain for node in nodes}.values())  # each once
+        for brain in brains:
+            brain.report()
+            brain.save()
         for node in nodes:
-            if shared is None:
-                node.thinking.report(f"robot {node.robot}")
-            node.save()
             node.destroy_node()
-        if shared is not None:
-            shared.thinking.report(f"robots {shared.ids[0]}-{shared.ids[-1]}")
         runtime.finish(executor)
     if any(node.refusal for node in nodes):
         raise SystemExit(2)

@@ -181,7 +181,7 @@ def test_the_check_lets_the_named_exceptions_through(tmp_path: Path) -> None:
     )
     assert violations(tmp_path) == []
     # only there, and only those: the rest of the controller side takes the arena's word
-    (path.parent / "hosted.py").write_text("from sim_world.config import WorldConfig\n")
+    (path.parent / "brain.py").write_text("from sim_world.config import WorldConfig\n")
     path.write_text("from sim_world import placement\n")
     assert len(violations(tmp_path)) == 2
 
@@ -190,7 +190,7 @@ def test_the_controller_loads_no_compiled_kernels() -> None:
     # Its dt and arena come from the arena's announcement; its start-up check of
     # the robot ids (sim_world.capacity) needs no numba either.
     code = (
-        "import sys, swarm_rl.ros.controller, swarm_rl.ros.hosted\n"
+        "import sys, swarm_rl.ros.controller, swarm_rl.ros.brain\n"
         "print(sorted({'numba', 'pymunk', 'sim_world.placement'} & set(sys.modules)))\n"
     )
     env = {**os.environ, "PYTHONPATH": str(ROOT)}

@@ -112,7 +112,7 @@ def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
     node = ControllerNode(2, 5, config, load_ros_config().controller, "arena1", "")
     try:
         assert node.get_parameter("use_sim_time").value is False  # time from observations
-        assert node.config.method.name == "random" and node.brain.learning is False
+        assert node.config.method.name == "random" and node.brain.batch.learning is False
         assert node.robot == 2 and node.seed == 5
         names = {f"robot.{info.name}" for info in configio.fields(config)}
         assert names <= set(node._parameters)
@@ -137,11 +137,12 @@ def test_controllers_take_dt_and_arena_from_the_arenas_announcement(ros_args) ->
     single = ControllerNode(2, 5, load_robot_config(), load_ros_config().controller, "arena1", "")
     hosted = build(_options(["--robots", "0-1"])[1])
     try:
-        assert single.dt is None and single.brain.geometry is None
+        assert single.dt is None and single.brain.batch.geometry is None
         for node in [single, *hosted]:
             assert node.new_run(0, msg) is True and node.dt == 0.1
-        shared = hosted[0].shared
-        for brain in (single.brain, shared.brain):
+        shared = hosted[0].brain
+        assert hosted[1].brain is shared and shared.ids == [0, 1] and single.brain.ids == [2]
+        for brain in (single.brain.batch, shared.batch):
             assert brain.geometry.base_centres.tolist() == [[0.3, 0.3], [0.9, 0.9]]
             assert brain.geometry.base_radii.tolist() == [0.1, 0.2]
         assert shared.dt == 0.1
