@@ -21,8 +21,11 @@ digest depends on the CPU. Checked identical on an Intel Xeon with AVX-512
 under NPY_DISABLE_CPU_FEATURES unset, "X86_V4" and "X86_V3 X86_V4", and
 with NUMBA_CPU_NAME=generic (test/foundation/test_cpu_independence.py runs all four in
 CI), and on an AMD EPYC with AVX2 and no AVX-512 (2026-12-16: all 21
-digests match the golden file made on the Xeon). Before that change the
-robot cases differed between AVX-512 and AVX2 code paths.
+digests match the golden file made on the Xeon), and on an AMD EPYC of
+family 25 model 17 (Zen 4) with AVX-512 (2026-12-21: all 23 match, with the
+robot core compiled, under NUMBA_CPU_NAME=generic too, and the full suite's
+test_cpu_independence passed there). Before that change the robot cases
+differed between AVX-512 and AVX2 code paths.
 """
 
 from __future__ import annotations
