@@ -39,6 +39,7 @@ __all__ = [
     "overrides_from_arguments",
     "packaged_config",
     "parameter_arguments",
+    "skipped",
     "with_overrides",
 ]
 
@@ -206,6 +207,11 @@ def _parser_for(annotation: Any) -> Any:
     return str
 
 
+def skipped(key: str, skip: tuple[str, ...]) -> bool:
+    """Whether dotted `key` is one of `skip` (keys, or prefixes ending in ".")."""
+    return any(key == s or (s.endswith(".") and key.startswith(s)) for s in skip)
+
+
 def add_arguments(
     parser: argparse.ArgumentParser,
     config: Config,
@@ -218,7 +224,7 @@ def add_arguments(
     """
     group = parser.add_argument_group(f"{prefix or 'settings'} (from the configuration)")
     for info in fields(config):
-        if any(info.name == s or (s.endswith(".") and info.name.startswith(s)) for s in skip):
+        if skipped(info.name, skip):
             continue
         group.add_argument(
             f"--{prefix}{info.name}",

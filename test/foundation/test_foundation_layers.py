@@ -186,30 +186,28 @@ def test_the_check_lets_the_named_exceptions_through(tmp_path: Path) -> None:
     assert len(violations(tmp_path)) == 2
 
 
-def test_the_controller_loads_no_compiled_kernels() -> None:
-    # Its dt and arena come from the arena's announcement; its start-up check of
-    # the robot ids (sim_world.capacity) needs no numba either.
-    code = (
-        "import sys, swarm_rl.ros.controller, swarm_rl.ros.brain\n"
-        "print(sorted({'numba', 'pymunk', 'sim_world.placement'} & set(sys.modules)))\n"
-    )
+def _loaded_after(imports: str, modules: tuple[str, ...]) -> list[str]:
+    """Which of `modules` a fresh interpreter has loaded after running `imports`."""
+    code = f"import sys\n{imports}\nprint(sorted({set(modules)!r} & set(sys.modules)))\n"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     out = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
     )
-    assert out.stdout.strip() == "[]"
+    return ast.literal_eval(out.stdout.strip())
+
+
+def test_the_controller_loads_no_compiled_kernels() -> None:
+    # Its dt and arena come from the arena's announcement; its start-up check of
+    # the robot ids (sim_world.capacity) needs no numba either.
+    imports = "import swarm_rl.ros.controller, swarm_rl.ros.brain"
+    assert _loaded_after(imports, ("numba", "pymunk", "sim_world.placement")) == []
 
 
 def test_the_contracts_and_the_world_package_load_no_compiled_kernels() -> None:
     # sim_world's lazy __getattr__: its types and settings come without numba and pymunk.
-    code = (
-        "import sys, sim_world, sim_world.configio, sim_world.types, swarm_contracts.configio, "
+    imports = (
+        "import sim_world, sim_world.configio, sim_world.types, swarm_contracts.configio, "
         "swarm_contracts.seeding, swarm_contracts.fmath, swarm_contracts.types\n"
-        "from sim_world import Observation, load_world_config\n"
-        "print(sorted({'numba', 'pymunk'} & set(sys.modules)))\n"
+        "from sim_world import Observation, load_world_config"
     )
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    out = subprocess.run(
-        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
-    )
-    assert out.stdout.strip() == "[]"
+    assert _loaded_after(imports, ("numba", "pymunk")) == []

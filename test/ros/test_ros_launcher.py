@@ -119,23 +119,19 @@ def test_refuses_bad_settings_before_starting_anything(
     assert not (out / "logs").exists()  # no process was started
 
 
-def _skipped(key: str) -> bool:
-    from sim_world.config import WORLD_FLAGS_SKIP
-
-    return any(key == s or (s.endswith(".") and key.startswith(s)) for s in WORLD_FLAGS_SKIP)
-
-
 def test_parameter_text_reads_back_as_the_same_values() -> None:
     """What the launcher writes after ``-p key:=`` is read (YAML 1.1) as the setting's value."""
     import yaml
 
-    from sim_world.config import load_world_config
-    from swarm_contracts.configio import fields, parameter_arguments
+    from sim_world.config import WORLD_FLAGS_SKIP, load_world_config
+    from swarm_contracts.configio import fields, parameter_arguments, skipped
     from swarm_rl.config import load_robot_config
 
     samples = {"a": 1e-05, "b": 2.5e20, "c": 0.1, "d": True, "e": 7, "f": "omega", "g": (1.5, 2.0)}
     for config in (load_robot_config(), load_world_config()):
-        samples.update({i.name: i.default for i in fields(config) if not _skipped(i.name)})
+        samples.update(
+            {i.name: i.default for i in fields(config) if not skipped(i.name, WORLD_FLAGS_SKIP)}
+        )
     assert "physics.push" in samples and "ucb.exploration" in samples
     args = parameter_arguments(samples)
     for flag, assignment in zip(args[::2], args[1::2], strict=True):
