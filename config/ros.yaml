@@ -5,7 +5,7 @@ arena:
   mode: lockstep          # lockstep | realtime (10 Hz wall clock)
   command_timeout: 5.0    # wall s before a silent robot gets a zero command (keep > 3 s, Fast DDS repair)
   resend_period: 0.5      # wall s before an unanswered observation is re-sent
-  startup_timeout: 120.0  # wall s to wait for every controller to be matched
+  startup_timeout: 120.0  # wall s without a new controller matched before giving up
   duration: 0.0           # simulated s to run; 0 = until stopped
   marker_period: 1.0      # simulated s between /world/markers
   status_period: 1.0      # simulated s between /world/status

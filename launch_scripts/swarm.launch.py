@@ -50,7 +50,7 @@ ARGUMENTS = {  # name: (default, description); the launcher's options and defaul
     "record": ("true", "false: no recorder (the launcher's --no-record)"),
     "bag_time": ("sim", "bag log times: sim or receive"),
     "standard": ("true", "false: no scan, odom, /tf, /diagnostics, cmd_vel (--no-standard)"),
-    "startup_timeout": ("120", "wall seconds to wait for every node at start-up"),
+    "startup_timeout": ("120", "wall seconds without progress at start-up"),
     "quiet": ("false", "true: the arena's log to the log file, not the screen"),
     "params_file": ("", "ROS parameters file for every node ('' = none)"),
 }

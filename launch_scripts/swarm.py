@@ -85,7 +85,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="bag log times: simulated (default) or wall receive time")  # fmt: skip
     p.add_argument("--no-standard", action="store_true",
                    help="no scan, odom, /tf, /diagnostics, cmd_vel (standard_topics)")  # fmt: skip
-    p.add_argument("--startup-timeout", type=float, default=120.0, help="wall s (120)")
+    p.add_argument("--startup-timeout", type=float, default=120.0,
+                   help="wall s without progress at start-up (120)")  # fmt: skip
     p.add_argument("--allow-network", action="store_true", help="run DDS un-isolated")
     p.add_argument("--quiet", action="store_true", help="do not echo the arena's log")
     # every robot and world setting as a flag, generated from the configuration tree

@@ -15,7 +15,11 @@ recorder on ``/swarm/recorder`` with that run id (swarm_msgs/Announce);
 
 It refuses at once (`StartupError`, exit 2) a protocol-version mismatch, a
 wrong role, sender 0 and two controllers for one robot; after
-``arena.startup_timeout`` it names what is missing. During the run it
+``arena.startup_timeout`` wall seconds without progress (no controller or
+recorder newly announced and matched) it names what is missing. The clock
+restarts at each step forward, so a swarm that is slow to start on a slow
+or loaded machine (36 processes importing numba on 2 cores) is waited for,
+and a dead or absent one is named within the timeout of the last arrival. During the run it
 watches the recorders' liveliness (`topics.RECORDER_LEASE`): one that
 disappears without withdrawing itself (its ``leaving`` announcement, sent
 when it closes its bag) has died, and the arena stops the run.
@@ -129,9 +133,14 @@ class ArenaHandshake:
         return self.node.events_pub.get_subscription_count() >= self.required
 
     def wait(self, executor: Any, stop: runtime.StopFlag, timeout: float) -> None:
-        """Spin until the run may start; StartupError on a refusal or after `timeout` s."""
+        """Spin until the run may start; StartupError on a refusal or `timeout` s without progress.
+
+        Progress is one more controller announced and matched, or the
+        recorders becoming ready; each restarts the `timeout`.
+        """
         deadline = time.monotonic() + timeout
         reported = None
+        best: tuple[int, bool] | None = None  # fewest missing so far, recorders ready
         while not stop:
             if self.problems:
                 raise StartupError(self.problems[0])
@@ -145,6 +154,9 @@ class ArenaHandshake:
                 self.started = True
                 return
             state = (len(missing) + len(unmatched), recorders)
+            if best is None or state[0] < best[0] or (state[1] and not best[1]):
+                best = state if best is None else (min(state[0], best[0]), state[1] or best[1])
+                deadline = time.monotonic() + timeout
             if state != reported:
                 reported = state
                 log.info("waiting for %d of %d controllers%s", len(missing) + len(unmatched),
@@ -154,7 +166,7 @@ class ArenaHandshake:
             executor.spin_once(timeout_sec=0.05)
 
     def _timeout_error(self, missing: list[int], unmatched: list[int], timeout: float) -> str:
-        after = f"after {timeout:g} s (arena.startup_timeout)"
+        after = f"after {timeout:g} s without progress (arena.startup_timeout)"
         if missing or unmatched:
             why = []
             if missing:

@@ -32,7 +32,10 @@ class ArenaNodeConfig(Config):
     resend_period: Seconds = 0.5
     """Wall seconds after which an unanswered observation is published again (lockstep)."""
     startup_timeout: Seconds = 120.0
-    """Wall seconds to wait for every controller (and recorder) to announce itself and match."""
+    """Wall seconds without progress at start-up before the arena gives up naming what is missing.
+
+    Each controller (or recorder) newly announced and matched restarts it, so
+    a slow start of many processes is waited for however long it takes."""
     duration: Annotated[float, Field(ge=0)] = 0.0
     """Simulated seconds to run, then stop; 0 runs until stopped."""
     marker_period: Seconds = 1.0
