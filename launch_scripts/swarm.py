@@ -241,9 +241,13 @@ class Signals:
         threading.Thread(target=wait, daemon=True).start()
 
 
-def _last_line(log: Path) -> str:
+def _last_lines(log: Path, n: int = 1) -> list[str]:
     lines = [line for line in log.read_text(errors="replace").splitlines() if line.strip()]
-    return lines[-1] if lines else "(empty log)"
+    return lines[-n:] if lines else ["(empty log)"]
+
+
+def _last_line(log: Path) -> str:
+    return _last_lines(log)[0]
 
 
 def run(options: argparse.Namespace) -> int:
@@ -281,6 +285,9 @@ def run(options: argparse.Namespace) -> int:
         print(f"[swarm] {signals.refused}: {_last_line(logs / (signals.refused + '.log'))}")
         return 2
     code = group.exit_codes()["arena"]
+    if code not in (0, None) and options.quiet:  # what went wrong, without opening the log
+        for line in _last_lines(logs / "arena.log", 6):
+            print(f"[swarm] arena.log: {line}")
     if code == RECORDER_LOST_STATUS and not options.no_record:
         print(f"[swarm] the recorder died during the run (exit {group.exit_codes()['recorder']}); "
               f"the arena stopped the run (status {code}); read what it wrote with: python -m "

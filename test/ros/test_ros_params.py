@@ -141,3 +141,17 @@ def test_the_launcher_stops_at_once_when_a_node_refuses_its_input(tmp_path: Path
     output = done.stdout + done.stderr
     assert done.returncode == 2 and "Traceback" not in output, output
     assert "not a readable learner state file" in output.splitlines()[-1], output
+
+
+def test_a_quiet_launcher_shows_the_arena_log_when_the_arena_fails(tmp_path: Path) -> None:
+    # the world cannot be placed: the arena exits 2; with --quiet its log went to a
+    # file only, so the launcher prints its last lines (the error among them)
+    argv = ["--robots", "1", "--no-record", "--quiet", "--out", str(tmp_path / "run"),
+            "--world.pucks.count", "10000", "--world.pucks.spawn_attempts", "1"]  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-m", "launch_scripts.swarm", *argv], env=child_environment(),
+        cwd=ROOT, capture_output=True, text=True, timeout=60, check=False,
+    )  # fmt: skip
+    assert done.returncode == 2, done.stdout + done.stderr
+    shown = [line for line in done.stdout.splitlines() if line.startswith("[swarm] arena.log: ")]
+    assert any("ERROR: no free spot for a puck" in line for line in shown), done.stdout
