@@ -48,11 +48,19 @@ def peak_rss_mb(pid: int) -> float:
     return int(re.search(r"VmHWM:\s*(\d+) kB", status).group(1)) / 1024
 
 
-def run_swarm(robots: int, hosted: bool, duration: float, work: Path) -> dict:
-    """One lockstep run of the real swarm; its rate and the controllers' peak memory."""
+def run_swarm(
+    robots: int, hosted: bool, duration: float, work: Path, standard: bool = True
+) -> dict:
+    """One lockstep run of the real swarm; its rate and the controllers' peak memory.
+
+    `standard` False: the arena does not publish the standard topics (scan,
+    odom, /tf, /diagnostics; the launcher's --no-standard), which the echo
+    does not publish either.
+    """
     out = work / f"swarm_{robots}_{'hosted' if hosted else 'procs'}"
     argv = ["--robots", str(robots), "--duration", str(duration), "--out", str(out)]
     argv += ["--no-record", "--seed", "1"] + (["--hosted"] if hosted else [])
+    argv += [] if standard else ["--no-standard"]
     options = swarm._parser().parse_args(argv)
     out.mkdir(parents=True)
     group = processes.Group(out, processes.child_environment())
@@ -147,6 +155,8 @@ def main() -> None:
         "--repeat", type=int, default=1, help="runs of each, alternating; best kept"
     )
     parser.add_argument("--json", type=Path, help="also write the figures here")
+    parser.add_argument("--no-standard", action="store_true",
+                        help="the arena without scan, odom, /tf, /diagnostics")  # fmt: skip
     options = parser.parse_args()
     if not processes.network_isolated():
         inner = [sys.executable, *sys.argv]
@@ -156,6 +166,7 @@ def main() -> None:
             )
         )
     print(describe())
+    print("arena standard topics:", "off (--no-standard)" if options.no_standard else "on")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for robots in options.robots:
@@ -166,7 +177,8 @@ def main() -> None:
                 ticks = round(options.duration / DT)
                 for repeat in range(options.repeat):  # alternate, so all see the same load
                     work = Path(tmp) / str(repeat)
-                    reals.append(run_swarm(robots, hosted, options.duration, work))
+                    reals.append(run_swarm(robots, hosted, options.duration, work,
+                                           standard=not options.no_standard))  # fmt: skip
                     echoes.append(run_echo(robots, hosted, ticks, work))
                     clocked.append(run_echo(robots, hosted, ticks, work, clock=True))
                 real = max(reals, key=lambda r: r["ticks_per_s"])

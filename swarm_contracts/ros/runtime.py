@@ -35,6 +35,13 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 """The signals that stop a node cleanly."""
 STOP_DEADLINE = 20.0
 """Wall seconds from the first stop signal after which a process that has not exited does."""
+TEARDOWN_DEADLINE = 5.0
+"""Wall seconds `finish` gives rclpy's teardown before the process exits without it.
+
+rclpy's executor shutdown or ``rclpy.shutdown()`` now and then never
+returns (seen about once in 30 controller stops, 16 processes on 2 cores);
+everything worth keeping is saved before `finish`, so the process then exits
+with the status it would have had."""
 
 
 def _give_up(name: str) -> None:
@@ -151,19 +158,34 @@ def spin(executor: Executor, stop: StopFlag, step: Callable[[], None] | None = N
             step()
 
 
-def finish(executor: Executor | None = None) -> None:
+def finish(executor: Executor | None = None, code: int = 0) -> None:
     """Tear down the executor and rclpy (safe to call when already shut down).
 
     From here on the stop signals are ignored: a late one (the launcher's,
     after the terminal's) must not kill the process halfway through its
-    clean exit.
+    clean exit. A teardown that has not returned after `TEARDOWN_DEADLINE`
+    s ends the process with status `code` (what the caller exits with next),
+    naming the hang on stderr.
     """
     for signum in STOP_SIGNALS:
         signal.signal(signum, signal.SIG_IGN)
-    if executor is not None:
-        executor.shutdown(timeout_sec=1.0)
-    if rclpy.ok():
-        rclpy.shutdown()
+    watchdog = threading.Timer(TEARDOWN_DEADLINE, _teardown_hung, (code,))
+    watchdog.daemon = True
+    watchdog.start()
+    try:
+        if executor is not None:
+            executor.shutdown(timeout_sec=1.0)
+        if rclpy.ok():
+            rclpy.shutdown()
+    finally:
+        watchdog.cancel()
+
+
+def _teardown_hung(code: int) -> None:
+    line = (f"[runtime] rclpy's teardown did not return in {TEARDOWN_DEADLINE:g} s "
+            f"(everything was saved before it): exiting with status {code}\n")  # fmt: skip
+    os.write(2, line.encode())
+    os._exit(code)
 
 
 def abort(executor: Executor | None, code: int, teardown: float = 5.0) -> None:
@@ -176,7 +198,7 @@ def abort(executor: Executor | None, code: int, teardown: float = 5.0) -> None:
     watchdog = threading.Timer(teardown, os._exit, (code,))
     watchdog.daemon = True
     watchdog.start()
-    finish(executor)
+    finish(executor, code)
     logging.shutdown()
     sys.stdout.flush()
     sys.stderr.flush()

@@ -284,7 +284,7 @@ def main(args: list[str] | None = None) -> None:
         nodes = build(options)
     except (ConfigError, ValueError, OSError) as error:
         log.error("%s", error)
-        runtime.finish(executor)
+        runtime.finish(executor, 2)
         raise SystemExit(2) from None
     for node in nodes:
         node.on_refusal = stop.set
@@ -299,9 +299,10 @@ def main(args: list[str] | None = None) -> None:
             brain.save()
         for node in nodes:
             node.destroy_node()
-        runtime.finish(executor)
-    if any(node.refusal for node in nodes):
-        raise SystemExit(2)
+        code = 2 if any(node.refusal for node in nodes) else 0
+        runtime.finish(executor, code)
+    if code:
+        raise SystemExit(code)
 
 
 if __name__ == "__main__":

@@ -164,3 +164,28 @@ def test_a_node_that_cannot_stop_gives_up_after_the_stop_deadline() -> None:
     )  # fmt: skip
     assert done.returncode == 1 and time.monotonic() - started < 20, done.stderr
     assert "not stopped 1 s after SIGTERM: exiting" in done.stderr
+
+
+TEARDOWN_HANGS = """
+import sys, threading, time
+from swarm_contracts.ros import runtime
+runtime.TEARDOWN_DEADLINE = 0.5
+
+class Hanging:  # an executor whose shutdown never returns, as rclpy's now and then does
+    def shutdown(self, timeout_sec=None):
+        threading.Event().wait()
+
+runtime.finish(Hanging(), 3)
+print("finish returned")
+"""
+
+
+def test_a_hung_rclpy_teardown_ends_the_process_with_its_status() -> None:
+    # seen once in 32 controller stops: the launcher's 10 s grace ran out and it
+    # killed the controller (status -9, "ignored SIGINT"); finish gives up after
+    # TEARDOWN_DEADLINE and exits with the status the node meant to exit with
+    done = subprocess.run([sys.executable, "-c", TEARDOWN_HANGS], env=child_environment(),
+                          capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert done.returncode == 3, done.stdout + done.stderr
+    assert "finish returned" not in done.stdout
+    assert "teardown did not return in 0.5 s" in done.stderr, done.stderr
