@@ -7,7 +7,9 @@ Prints, with the command line and the machine:
 2. world + robots in one process (WorldBatch + RobotBatch, modular,
    learning), robot-steps/s, and the robots' share of the time;
 3. 12 simulated hours of learning with 36 robots (one world): measured over
-   --ticks ticks and projected, or run in full with --full-12h;
+   --ticks ticks and projected, or run in full with --full-12h (alone:
+   --twelve-hours-only), then the world alone replaying the same commands,
+   side by side: the ratio of their CPU times (target: at most 1.4);
 4. scaling, one world of N = 1, 4, 16, 36 robots: world + robots, then the
    world alone replaying the same commands (the same world work), side by
    side in one run: CPU us per tick of each, the robot core's share of the
@@ -122,6 +124,36 @@ def run(world, robots, obs, ticks: int) -> tuple[float, float, float]:
         robot_time += time.process_time() - start
         obs, _ = world.step(command)
     return time.perf_counter() - wall, time.process_time() - cpu, robot_time
+
+
+def twelve_hours(method: str, arena: str, ticks: int = TWELVE_HOURS) -> None:
+    """12 simulated hours of world + 36 learning robots, then the world alone replaying them.
+
+    The replay steps a world reset alike through the very commands the
+    robots gave (kept in arrays, 17 bytes per robot and tick), so both runs
+    do the same world work; printed: the CPU s of each and their ratio.
+    """
+    from swarm_contracts.types import Command
+
+    world, robots, obs, *_ = setup(method, arena, 1)
+    linear, angular = np.empty((ticks, ROBOTS)), np.empty((ticks, ROBOTS))
+    led = np.empty((ticks, ROBOTS), dtype=np.uint8)
+    wall, cpu = time.perf_counter(), time.process_time()
+    for k in range(ticks):
+        command = robots.act(obs)
+        linear[k], angular[k], led[k] = command.linear, command.angular, command.led
+        obs, _ = world.step(command)
+        if k % (ticks // 10) == 0 and k:
+            print(f"  world + robots: {k / ticks:.0%} of {ticks} ticks", flush=True)
+    wall, both = time.perf_counter() - wall, time.process_time() - cpu
+    replay, *_ = setup(method, arena, 1)
+    cpu = time.process_time()
+    for k in range(ticks):
+        replay.step(Command(linear[k], angular[k], led[k]))
+    alone = time.process_time() - cpu
+    print(f"12 simulated hours ({ticks} ticks), {ROBOTS} robots, learning, in full: world + "
+          f"robots {both:.0f} s CPU ({wall:.0f} s wall); world alone on the same commands "
+          f"{alone:.0f} s CPU; ratio {both / alone:.2f} (target: at most 1.4)")  # fmt: skip
 
 
 def robot_alone(method: str, arena: str, worlds: int, ticks: int) -> None:
@@ -249,6 +281,8 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--scaling-only", action="store_true", help="only part 4")
     parser.add_argument("--arithmetic-only", action="store_true", help="only part 5")
     parser.add_argument("--cores-only", action="store_true", help="only part 6")
+    parser.add_argument("--twelve-hours-only", action="store_true",
+                        help="only part 3, in full (as --full-12h)")  # fmt: skip
     parser.add_argument("--core", default="auto", choices=("auto", "compiled", "python"))
     opts = parser.parse_args(args)
     global CORE
@@ -261,6 +295,9 @@ def main(args: list[str] | None = None) -> int:
     if opts.arithmetic_only:
         arithmetic(opts.arena, opts.worlds, opts.ticks)
         return 0
+    if opts.twelve_hours_only:
+        twelve_hours(opts.method, opts.arena)
+        return 0
     if opts.scaling_only:
         scaling(opts.method, opts.arena, opts.ticks)
         return 0
@@ -269,9 +306,7 @@ def main(args: list[str] | None = None) -> int:
     per_tick = world_and_robots(opts.method, opts.arena, 1, opts.ticks)
     world_and_robots(opts.method, opts.arena, opts.worlds, max(300, opts.ticks // opts.worlds))
     if opts.full_12h:
-        world, robots, obs, *_ = setup(opts.method, opts.arena, 1)
-        wall, cpu, _ = run(world, robots, obs, TWELVE_HOURS)
-        print(f"12 simulated hours, {ROBOTS} robots, learning: {wall:.0f} s wall, {cpu:.0f} s CPU")
+        twelve_hours(opts.method, opts.arena)
     else:
         print(
             f"12 simulated hours, {ROBOTS} robots, learning (projected from {opts.ticks} "

@@ -24,6 +24,7 @@ from numba.extending import intrinsic
 from swarm_contracts import fmath
 
 __all__ = [
+    "clamp_commands",
     "deliveries",
     "first_free",
     "hold_back",
@@ -33,13 +34,83 @@ __all__ = [
     "sincos",
 ]
 
-sincos = njit(cache=True)(fmath.sincos)
-"""fmath.sincos compiled for (B,) arrays: the same source, the same bits, about 8x faster."""
+_SIN_SERIES, _COS_SERIES = fmath._SIN_SERIES, fmath._COS_SERIES
+_PIO2 = (fmath._PIO2_1, fmath._PIO2_2, fmath._PIO2_3)
+_TWO_OVER_PI = fmath._TWO_OVER_PI
+
+
+@njit(cache=True)
+def sincos(x):
+    """(sin x, cos x) of a (B,) float64 array: fmath.sincos's operations, element by element.
+
+    The same IEEE operations in the same order as fmath.sincos's array form
+    (no fused multiply-add), hence the same bits (test_cpu_independence), in
+    one loop without its temporary arrays.
+    """
+    rows = x.shape[0]
+    sin, cos = np.empty(rows), np.empty(rows)
+    p1, p2, p3 = _PIO2
+    for i in range(rows):
+        v = x[i]
+        k = np.rint(v * _TWO_OVER_PI)
+        r = ((v - k * p1) - k * p2) - k * p3
+        z = r * r
+        ps = _SIN_SERIES[0]
+        for j in range(1, _SIN_SERIES.shape[0]):
+            ps = ps * z + _SIN_SERIES[j]
+        pc = _COS_SERIES[0]
+        for j in range(1, _COS_SERIES.shape[0]):
+            pc = pc * z + _COS_SERIES[j]
+        s = r + r * z * ps
+        c = 1.0 + z * pc
+        quadrant = np.int64(k) & 3
+        if quadrant == 0:
+            sin[i], cos[i] = s, c
+        elif quadrant == 1:
+            sin[i], cos[i] = c, -s
+        elif quadrant == 2:
+            sin[i], cos[i] = -s, -c
+        else:
+            sin[i], cos[i] = -c, s
+    return sin, cos
+
 
 SECTORS = 8
 _TWO_PI = 2.0 * math.pi
 _TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (swarm_contracts.fmath)
 _INF_BITS = np.int64(np.array(np.inf).view(np.int64).item())
+
+
+@njit(cache=True)
+def clamp_commands(
+    linear, angular, led, max_linear, max_angular, max_led, out_linear, out_angular
+):
+    """Check and clamp one tick's commands (float64, float64, uint8 rows) in one pass.
+
+    Returns 0 when every entry is usable, with the speeds clamped to
+    +-max_linear and +-max_angular written to the outputs (``max(min)``, as
+    numpy's maximum then minimum: the same values, signed zeros included);
+    1 if a linear speed is not finite, 2 if an angular one is not, 3 if an
+    LED state exceeds `max_led` (the first problem in that order).
+    """
+    rows = linear.shape[0]
+    for i in range(rows):
+        if not math.isfinite(linear[i]):
+            return 1
+    for i in range(rows):
+        if not math.isfinite(angular[i]):
+            return 2
+    for i in range(rows):
+        if led[i] > max_led:
+            return 3
+    for i in range(rows):
+        v = linear[i]
+        v = v if v > -max_linear else -max_linear
+        out_linear[i] = v if v < max_linear else max_linear
+        w = angular[i]
+        w = w if w > -max_angular else -max_angular
+        out_angular[i] = w if w < max_angular else max_angular
+    return 0
 
 
 @intrinsic

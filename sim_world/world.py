@@ -36,7 +36,14 @@ from typing import Any
 import numpy as np
 
 from sim_world.config import WorldConfig
-from sim_world.kernels import deliveries, hold_back, nearest_puck, puck_reach, sincos
+from sim_world.kernels import (
+    clamp_commands,
+    deliveries,
+    hold_back,
+    nearest_puck,
+    puck_reach,
+    sincos,
+)
 from sim_world.physics import SPARE_ROWS, ArenaSpace
 from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
 from sim_world.sensing import SensorModel, wrap_angle
@@ -249,6 +256,22 @@ class WorldBatch:
 
     # -- the tick's parts -------------------------------------------------------------
     def _check(self, commands: Command) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        linear, angular, led = commands.linear, commands.angular, commands.led
+        arrays = (type(linear), type(angular), type(led)) == (np.ndarray,) * 3
+        common = (
+            arrays and linear.dtype == np.float64 and angular.dtype == np.float64
+            and led.dtype == np.uint8
+            and linear.shape == angular.shape == led.shape == (self.rows,)
+        )  # fmt: skip
+        if common:  # what RobotBatch and the ROS arena hand in: one compiled pass
+            out_linear, out_angular = np.empty(self.rows), np.empty(self.rows)
+            problem = clamp_commands(linear, angular, led, self._max_linear, self._max_angular,
+                                     _MAX_LED, out_linear, out_angular)  # fmt: skip
+            if problem == 0:
+                return out_linear, out_angular, led.copy()
+        return self._check_any(commands)  # other types, or a problem to name
+
+    def _check_any(self, commands: Command) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         values = []
         for name in ("linear", "angular", "led"):
             value = np.asarray(getattr(commands, name))

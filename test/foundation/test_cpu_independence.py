@@ -91,10 +91,14 @@ def test_bits_pinned() -> None:
 
 
 def test_compiled_sincos_has_the_same_bits() -> None:
-    """The world's numba-compiled sincos is fmath.sincos's source, to the bit."""
+    """The world's compiled sincos (a loop over elements) has fmath.sincos's bits."""
     from sim_world.kernels import sincos
 
     x = np.random.default_rng(5).uniform(-1e5, 1e5, 100_000)
+    quarter = np.arange(-64, 65) * (math.pi / 4)  # the quadrant boundaries, and next to them
+    near = np.concatenate([quarter, np.nextafter(quarter, np.inf), np.nextafter(quarter, -np.inf)])
+    small = np.random.default_rng(6).uniform(-4.0, 4.0, 100_000)  # the headings a tick sees
+    x = np.concatenate([x, near, small, [0.0, -0.0, 2.0**19, -(2.0**19), 1e-300, -5e-324]])
     for compiled, plain in zip(sincos(x), fmath.sincos(x), strict=True):
         assert np.array_equal(compiled, plain)
 

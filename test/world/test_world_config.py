@@ -179,3 +179,24 @@ def test_commands_are_clamped_to_the_robot_limits():
     moved = np.hypot(*(observation.pose[0, :2] - start[0][:2]))
     assert moved == pytest.approx(config.robot.max_linear * config.dt, rel=1e-9)
     assert observation.pose[0, 2] == pytest.approx(config.robot.max_angular * config.dt)
+
+
+def test_the_compiled_command_check_clamps_as_the_general_one():
+    # float64/uint8 commands take one compiled pass (kernels.clamp_commands); any
+    # other types take the numpy path: both must give the same values, bit for bit
+    config = load_world_config()
+    world = World(config, 64)
+    world.reset(seed=0)
+    batch = world._batch
+    rng = np.random.default_rng(3)
+    linear = np.concatenate([rng.uniform(-2, 2, 60), [0.0, -0.0, 1e308, -1e308]])
+    angular = np.concatenate([rng.uniform(-50, 50, 60), [-0.0, 0.0, -1e308, 1e308]])
+    led = rng.integers(0, 4, 64).astype(np.uint8)
+    fast = batch._check(Command(linear, angular, led))
+    general = batch._check_any(Command(linear.copy(), angular.copy(), led.copy()))
+    for a, b in zip(fast, general, strict=True):
+        assert a.dtype == b.dtype and np.array_equal(a.view(np.uint8), b.view(np.uint8))
+    assert fast[0].max() == config.robot.max_linear  # clamped, both ways
+    assert fast[1].min() == -config.robot.max_angular
+    as_ints = batch._check(Command(np.zeros(64, np.float32), np.zeros(64), led.astype(np.int64)))
+    assert as_ints[2].dtype == np.uint8 and np.array_equal(as_ints[2], led)
