@@ -168,7 +168,9 @@ class ArenaNode(Node):
         self.events_pub.publish(msg)
 
     def publish_markers(self, stepped: SteppedTick) -> None:
-        """/world/markers after a stepped tick."""
+        """/world/markers after a stepped tick, when anyone listens (RViz, a recorder)."""
+        if not self.markers_pub.get_subscription_count():
+            return  # latched: a reader that comes later gets the next ones
         pose, pucks = stepped.observation.pose, self.world.pucks
         self.markers_pub.publish(self.markers.update(stepped.end, pose, stepped.led, pucks))
 

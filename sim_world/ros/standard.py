@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import struct
+from time import monotonic
 from typing import Any
 
 import numpy as np
@@ -44,6 +45,9 @@ from sim_world.ros import cdr
 from sim_world.ros.conversions import SECTOR
 from swarm_contracts.ros import topics
 from swarm_contracts.ros.stamps import stamp
+
+RECOUNT = 0.25
+"""Wall seconds between two counts of the standard topics' readers (`StandardTopics`)."""
 
 
 def scan_limits(config: Any) -> tuple[float, float]:
@@ -263,6 +267,10 @@ class StandardTopics:
         self.static_pub.publish(static_transforms(robots))
         self.templates = Templates(config, robots)
         self.previous: np.ndarray | None = None  # the pose of the previous tick
+        self._checked = -np.inf  # wall time the readers were last counted (`_listeners`)
+        self._scanned: list[int] = []
+        self._wanted: list[int] = []
+        self._tf = False
 
     def names(self) -> list[str]:
         """Every topic published here."""
@@ -283,13 +291,11 @@ class StandardTopics:
         first = self.previous is None or int(observation.tick) == 0
         velocity = np.zeros_like(pose) if first else body_velocity(self.previous, pose, self.dt)
         self.previous = pose.copy()
-        scanned = [i for i, pub in enumerate(self.scan_pubs) if pub.get_subscription_count()]
+        scanned, wanted, tf = self._listeners()
         if scanned:
             ranges = scan_ranges(observation.ranges[scanned], self.config)
             for row, i in enumerate(scanned):
                 self.scan_pubs[i].publish(self.templates.scan(i, ranges[row], sec, ns))
-        wanted = [i for i, pub in enumerate(self.odom_pubs) if pub.get_subscription_count()]
-        tf = self.tf_pub.get_subscription_count() > 0
         if not (wanted or tf):
             return
         poses = [(x, y, *quaternion_z(theta)) for x, y, theta in pose.tolist()]
@@ -298,6 +304,18 @@ class StandardTopics:
             self.odom_pubs[i].publish(self.templates.odom(i, poses[i], twist, sec, ns))
         if tf:
             self.tf_pub.publish(self.templates.transforms(poses, sec, ns))
+
+    def _listeners(self) -> tuple[list[int], list[int], bool]:
+        """(robots whose scan has readers, whose odometry has, /tf has), counted anew
+        every `RECOUNT` wall s: 73 counts per tick at 36 robots cost the arena ~5 %
+        of its time; a new reader gets its first message within RECOUNT s."""
+        now = monotonic()
+        if now - self._checked >= RECOUNT:
+            self._checked = now
+            self._scanned = [i for i, p in enumerate(self.scan_pubs) if p.get_subscription_count()]
+            self._wanted = [i for i, p in enumerate(self.odom_pubs) if p.get_subscription_count()]
+            self._tf = self.tf_pub.get_subscription_count() > 0
+        return self._scanned, self._wanted, self._tf
 
     def publish_diagnostics(self, status: dict[str, Any], time: float) -> None:
         """Publish `status` (the arena's counters) on /diagnostics, if anyone listens."""
