@@ -38,13 +38,12 @@ from sim_world.placement import PlacementError
 from sim_world.ros.conversions import (
     CommandLimits,
     ScanGeometry,
-    empty_observation,
     events_message,
 )
-from sim_world.ros.conversions import observation_message as to_message
 from sim_world.ros.handshake import ArenaHandshake, StartupError
 from sim_world.ros.lockstep_run import DUPLICATED, RECORDER_LOST, LockstepRun, SteppedTick
 from sim_world.ros.markers import ArenaMarkers
+from sim_world.ros.observation_cdr import ObservationBytes
 from sim_world.ros.standard import StandardTopics
 from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
@@ -109,8 +108,8 @@ class ArenaNode(Node):
                 for i in range(robots)
             ]
         self.handshake = ArenaHandshake(self, settings.recorders)
-        # One message per robot, refilled every tick (publish copies it out).
-        self.messages = [empty_observation(i, self.geometry) for i in range(robots)]
+        # Every robot's observation as CDR bytes, patched every tick (observation_cdr).
+        self.observations = ObservationBytes(robots, self.geometry)
         self.markers = ArenaMarkers(self.config, robots)
         self.spinner: Any = None  # the executor `run` spins
         self.lockstep = LockstepRun(
@@ -150,12 +149,12 @@ class ArenaNode(Node):
         clock = Clock()
         clock.clock = stamp(float(observation.time))
         self.clock_pub.publish(clock)
-        for i, (pub, msg) in enumerate(zip(self.obs_pubs, self.messages, strict=True)):
-            pub.publish(to_message(observation, i, i, self.geometry, msg))
+        for pub, data in zip(self.obs_pubs, self.observations.fill(observation), strict=True):
+            pub.publish(data)
 
     def resend(self, robot: int) -> None:
         """Publish robot `robot`'s observation of the current tick again."""
-        self.obs_pubs[robot].publish(self.messages[robot])
+        self.obs_pubs[robot].publish(self.observations.last[robot])
 
     def publish_standard(self, observation: Any) -> None:
         """The standard topics of `observation`'s tick (when they are on)."""

@@ -164,3 +164,29 @@ def test_a_tick_of_messages_converts_to_the_batch_of_their_rows() -> None:
         got, want = getattr(batch, name), getattr(world, name)
         assert got.shape == want.shape and got.dtype == want.dtype, name
         np.testing.assert_array_equal(got, want, err_msg=name)
+
+
+def test_the_patched_observation_bytes_are_the_messages_rclpy_builds() -> None:
+    # What the arena publishes (observation_cdr) against observation_message's objects
+    # serialized by rclpy: decoded alike and of one length (CDR padding is undefined);
+    # robots 10 and 11 have longer frame ids, hence other offsets
+    from sim_world.ros.observation_cdr import ObservationBytes
+
+    robots = 12
+    patched = ObservationBytes(robots, GEOMETRY)
+    for tick in (0, 1, 37, 10**9):
+        observation = _observation(robots, tick)
+        datas = patched.fill(observation)
+        assert patched.last == datas
+        for i, data in enumerate(datas):
+            expected = serialize_message(
+                world_side.observation_message(observation, i, i, GEOMETRY)
+            )
+            assert len(data) == len(expected)
+            got = deserialize_message(data, RobotObservation)
+            want = deserialize_message(expected, RobotObservation)
+            # NaN headings (no robot in the sector) compare unequal: compare their bits
+            assert bytes(got.neighbour_heading) == bytes(want.neighbour_heading)
+            got.neighbour_heading = want.neighbour_heading = np.zeros(8, np.float32)
+            assert got == want, (tick, i)
+            assert got.tick == tick and got.robot_id == i
