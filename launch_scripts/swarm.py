@@ -250,6 +250,14 @@ def _last_line(log: Path) -> str:
     return _last_lines(log)[0]
 
 
+def _show_arena_errors(log: Path) -> None:
+    """Print the errors and warnings among the arena log's last 20 lines (else its last 3)."""
+    tail = _last_lines(log, 20)
+    errors = [line for line in tail if " ERROR: " in line or " WARNING: " in line]
+    for line in errors[-5:] or tail[-3:]:
+        print(f"[swarm] arena.log: {line}")
+
+
 def run(options: argparse.Namespace) -> int:
     """Start every process, wait for the arena (or a signal), stop the rest; the exit code.
 
@@ -285,9 +293,8 @@ def run(options: argparse.Namespace) -> int:
         print(f"[swarm] {signals.refused}: {_last_line(logs / (signals.refused + '.log'))}")
         return 2
     code = group.exit_codes()["arena"]
-    if code not in (0, None) and options.quiet:  # what went wrong, without opening the log
-        for line in _last_lines(logs / "arena.log", 6):
-            print(f"[swarm] arena.log: {line}")
+    if code not in (0, None, RECORDER_LOST_STATUS) and options.quiet:
+        _show_arena_errors(logs / "arena.log")  # what went wrong, without opening the log
     if code == RECORDER_LOST_STATUS and not options.no_record:
         print(f"[swarm] the recorder died during the run (exit {group.exit_codes()['recorder']}); "
               f"the arena stopped the run (status {code}); read what it wrote with: python -m "
