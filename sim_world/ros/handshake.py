@@ -19,8 +19,8 @@ wrong role, sender 0 and two controllers for one robot; after
 recorder newly announced and matched) it names what is missing. The clock
 restarts at each step forward, so a swarm that is slow to start on a slow
 or loaded machine (36 processes importing numba on 2 cores) is waited for,
-and a dead or absent one is named within the timeout of the last arrival. During the run it
-watches the recorders' liveliness (`topics.RECORDER_LEASE`): one that
+and a dead or absent one is named within the timeout of the last arrival.
+During the run it watches the recorders' liveliness (`topics.RECORDER_LEASE`): one that
 disappears without withdrawing itself (its ``leaving`` announcement, sent
 when it closes its bag) has died, and the arena stops the run.
 """
@@ -140,7 +140,7 @@ class ArenaHandshake:
         """
         deadline = time.monotonic() + timeout
         reported = None
-        best: tuple[int, bool] | None = None  # fewest missing so far, recorders ready
+        fewest, had_recorders = None, False  # the best seen so far
         while not stop:
             if self.problems:
                 raise StartupError(self.problems[0])
@@ -154,9 +154,10 @@ class ArenaHandshake:
                 self.started = True
                 return
             state = (len(missing) + len(unmatched), recorders)
-            if best is None or state[0] < best[0] or (state[1] and not best[1]):
-                best = state if best is None else (min(state[0], best[0]), state[1] or best[1])
-                deadline = time.monotonic() + timeout
+            if fewest is None or state[0] < fewest or (recorders and not had_recorders):
+                deadline = time.monotonic() + timeout  # progress
+                fewest = state[0] if fewest is None else min(fewest, state[0])
+                had_recorders |= recorders
             if state != reported:
                 reported = state
                 log.info("waiting for %d of %d controllers%s", len(missing) + len(unmatched),

@@ -188,16 +188,12 @@ def _teardown_hung(code: int) -> None:
     os._exit(code)
 
 
-def abort(executor: Executor | None, code: int, teardown: float = 5.0) -> None:
+def abort(executor: Executor | None, code: int) -> None:
     """Exit now with status `code`: for a run that could not start (nothing to save).
 
-    rclpy's teardown is tried for at most `teardown` wall seconds (it can hang
-    here, in the executor's shutdown or in the interpreter's final clean-up),
-    then the process exits without running Python's finalisers.
+    rclpy's teardown gets `TEARDOWN_DEADLINE` s (`finish`); then the process
+    exits without running Python's finalisers.
     """
-    watchdog = threading.Timer(teardown, os._exit, (code,))
-    watchdog.daemon = True
-    watchdog.start()
     finish(executor, code)
     logging.shutdown()
     sys.stdout.flush()
