@@ -1,8 +1,10 @@
 """Installs the two ROS 2 Python packages of this project, `sim_world` and `swarm_rl`.
 
-With them goes `swarm_contracts`, the plain Python package both depend on (the
-contracts between the world and the robots, issue 14); it is no ROS package of
-its own, so it has no ament index marker and no executables.
+With them go two plain Python packages, no ROS packages of their own (no ament
+index marker, no executables): `swarm_contracts`, which both depend on (the
+contracts between the world and the robots, issue 14), and `swarm_harness`,
+which composes the world and the robots in one process (experiments, the
+Farama environments, the bag tools, the firmware traces; issue 26).
 
 One distribution holds both, since the experiments need the world and the robot
 in one process. Each package gets what `ros2 run` and `ros2 pkg` look for: an
@@ -50,9 +52,13 @@ setup(
             "sim_world.*",
             "swarm_rl",
             "swarm_rl.*",
+            "swarm_harness",
+            "swarm_harness.*",
         ]
     ),
-    package_data={pkg: ["py.typed"] for pkg in ("swarm_contracts", "sim_world", "swarm_rl")},
+    package_data={
+        pkg: ["py.typed"] for pkg in ("swarm_contracts", "sim_world", "swarm_rl", "swarm_harness")
+    },
     data_files=_data_files(),
     install_requires=["numpy", "pyyaml", "pymunk", "pydantic"],
     zip_safe=True,

@@ -1,7 +1,7 @@
 """The C learner on an ATmega328P at 16 MHz under simavr: memory and cycles (issue 16).
 
 Builds ``firmware/`` (avr-gcc -Os), records a trace of a real run in fixed
-mode (``python -m swarm_rl.fixedpoint trace``: 36 robots, seeds 0 and 1,
+mode (``python -m swarm_harness.firmware trace``: 36 robots, seeds 0 and 1,
 3000 ticks, the default readings; or ``--trace FILE``), replays it on the
 simulated part, and prints:
 
@@ -36,7 +36,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout
 
 from machine_info import describe, machine
 
-from swarm_rl.fixedpoint import firmware, trace
+from swarm_harness.firmware import build as firmware
+from swarm_harness.firmware import trace
 
 TARGETS = {"sram_plus_stack_bytes": 1280, "decision_ms": 5.0, "update_ms": 1.0}
 MEASURED_JSON = firmware.FIRMWARE_DIR / "measured.json"
@@ -163,7 +164,7 @@ def main(args: list[str] | None = None) -> int:
         if opts.trace is None:
             path = trace.write(work / "trace.txt", trace.record(**RECORDED))
             source = (
-                "python -m swarm_rl.fixedpoint trace --robots 36 --seeds 0 1 --ticks 3000 "
+                "python -m swarm_harness.firmware trace --robots 36 --seeds 0 1 --ticks 3000 "
                 "(default readings)"
             )
         else:

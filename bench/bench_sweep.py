@@ -1,6 +1,6 @@
 """Sweep throughput: robot-steps per second per core with learners, and the full protocol's cost.
 
-Runs the experiment layer's real work item (`swarm_rl.experiments.protocol.run_task`:
+Runs the experiment layer's real work item (`swarm_harness.experiments.protocol.run_task`:
 a WorldBatch of W worlds driven by one RobotBatch, learning on) in this process,
 one core, for each learning method at 36 robots, and for the modular method at
 other robot counts (the per-tick overhead makes small swarms slower per
@@ -21,10 +21,10 @@ from pathlib import Path
 import numpy as np
 from machine_info import describe
 
+from swarm_harness.experiments.protocol import run_task
+from swarm_harness.experiments.schema import load_experiment
+from swarm_harness.experiments.sweep import RunSpec, Task, expand
 from swarm_rl import registry
-from swarm_rl.experiments.protocol import run_task
-from swarm_rl.experiments.schema import load_experiment
-from swarm_rl.experiments.sweep import RunSpec, Task, expand
 
 ROOT = Path(__file__).resolve().parent.parent
 TARGET = 300_000

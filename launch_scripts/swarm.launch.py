@@ -16,7 +16,7 @@ SIGINT to the controllers and the recorder, which closes its bag.
 
 Not mapped: ``--allow-network`` (launch never isolates DDS; keep runs apart
 with ``ROS_DOMAIN_ID`` on a real install). Unlike the launcher, the launch
-does not print the bag's summary (``python -m swarm_rl.bag summary OUT``).
+does not print the bag's summary (``python -m swarm_harness.bag summary OUT``).
 launch and launch_ros cannot be installed on the development machines:
 there ``test/ros/test_ros_launch_file.py`` evaluates this file with stand-ins
 for the launch API and runs the nodes it describes, without launch itself.

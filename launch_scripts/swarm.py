@@ -298,15 +298,15 @@ def run(options: argparse.Namespace) -> int:
     if code == RECORDER_LOST_STATUS and not options.no_record:
         print(f"[swarm] the recorder died during the run (exit {group.exit_codes()['recorder']}); "
               f"the arena stopped the run (status {code}); read what it wrote with: python -m "
-              f"swarm_rl.bag recover {options.out / 'bag'} --out {options.out / 'recovered'}",
+              f"swarm_harness.bag recover {options.out / 'bag'} --out {options.out / 'recovered'}",
               flush=True)  # fmt: skip
     return code
 
 
 def report(options: argparse.Namespace) -> None:
     """Print the bag's summary and write it to summary.json."""
-    from swarm_rl.bag.reader import read_run
-    from swarm_rl.bag.summary import format_summary, summary
+    from swarm_harness.bag.reader import read_run
+    from swarm_harness.bag.summary import format_summary, summary
 
     figures = summary(read_run(options.out, robots=options.robots))
     (options.out / "summary.json").write_text(json.dumps(figures, indent=1, default=str) + "\n")

@@ -126,7 +126,7 @@ fi
 # tools/test.sh re-runs this script, so the installed copy follows the sources.
 project_files() {
     local paths=() path
-    for path in setup.py setup.cfg package.xml resource config launch_scripts swarm_contracts sim_world swarm_rl; do
+    for path in setup.py setup.cfg package.xml resource config launch_scripts swarm_contracts sim_world swarm_rl swarm_harness; do
         [[ -e $root/$path ]] && paths+=("$path")
     done
     (cd "$root" && find "${paths[@]}" -type f ! -name '*.pyc' ! -path '*/__pycache__/*' | sort)

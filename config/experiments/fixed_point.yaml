@@ -4,8 +4,8 @@
 # council in float (`defaults`) and in Q16.16 integer arithmetic
 # (`def_fixed`, `ucb.arithmetic: fixed`, docs/model.md). The other methods
 # run once, under `defaults`; the claims are judged under each reading.
-#   python -m swarm_rl.experiments run config/experiments/fixed_point.yaml --out results/fixed_point
-#   python -m swarm_rl.experiments report results/fixed_point --figures docs/img/fixed_point --output docs/reproduction_fixed_point.md
+#   python -m swarm_harness.experiments run config/experiments/fixed_point.yaml --out results/fixed_point
+#   python -m swarm_harness.experiments report results/fixed_point --figures docs/img/fixed_point --output docs/reproduction_fixed_point.md
 name: fixed_point
 description: >-
   The readings sweep's points (arenas 1-3; 4, 12, 28 robots; 5 seeds; 0.25 h of learning

@@ -3,7 +3,7 @@
 # (20 simulated minutes) with its learned tables and with fresh (untrained)
 # tables from the same world state; learning curves in 30-minute windows. Its
 # twin learning_half_hour.yaml stops after 0.5 h. About 20 minutes of 2 cores.
-#   python -m swarm_rl.experiments run config/experiments/learning_12h.yaml --out results/learning_12h
+#   python -m swarm_harness.experiments run config/experiments/learning_12h.yaml --out results/learning_12h
 name: learning_12h
 description: >-
   Learned vs fresh tables after the paper's 12 simulated hours of learning (arena 1;

@@ -3,7 +3,7 @@
 # minutes, the paper's) with its learned tables and with fresh (untrained)
 # tables from the same world state. Its twin learning_12h.yaml runs the paper's
 # 12 h. About 5 minutes of 2 cores.
-#   python -m swarm_rl.experiments run config/experiments/learning_half_hour.yaml --out results/learning_half_hour
+#   python -m swarm_harness.experiments run config/experiments/learning_half_hour.yaml --out results/learning_half_hour
 name: learning_half_hour
 description: >-
   Learned vs fresh tables after 0.5 simulated hours of learning (arena 1; 8 and

@@ -4,7 +4,7 @@
 # 7 learning configurations + 2 baselines: 3,780 learning runs (about 33 billion
 # robot-steps) and 1,080 evaluation-only runs. Far more than one 2-core
 # machine can do in a session: run it on a Dask cluster with
-#   python -m swarm_rl.experiments run config/experiments/paper.yaml \
+#   python -m swarm_harness.experiments run config/experiments/paper.yaml \
 #       --out results/paper --scheduler tcp://HOST:8786
 name: paper
 description: >-

@@ -19,9 +19,9 @@
 # paper's 12 h / 20 min so that 10 readings x 8 lines x 3 arenas x 3 counts x
 # 5 seeds fit in about half an hour of 2 cores; config/experiments/learning.yaml
 # measures what 0.5 h and 12 h of learning add.
-#   python -m swarm_rl.experiments run config/experiments/readings.yaml --out results/readings
-#   python -m swarm_rl.experiments plots results/readings --figures docs/img --reading defaults --reading previous --reading def_clear_heading
-#   python -m swarm_rl.experiments report results/readings --figures docs/img --output docs/reproduction.md \
+#   python -m swarm_harness.experiments run config/experiments/readings.yaml --out results/readings
+#   python -m swarm_harness.experiments plots results/readings --figures docs/img --reading defaults --reading previous --reading def_clear_heading
+#   python -m swarm_harness.experiments report results/readings --figures docs/img --output docs/reproduction.md \
 #       --probe results/learning_half_hour --probe results/learning_12h --notes docs/claim_causes.yaml
 name: readings
 description: >-

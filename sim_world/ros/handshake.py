@@ -197,4 +197,4 @@ class ArenaHandshake:
         names = ", ".join(m.node for m in self.roster.recorders.values()) or "the recorder"
         return (f"{names} died (no sign of life for {topics.RECORDER_LEASE:g} s, and it did not "
                 "withdraw itself): the run is stopped, its bag lacks what follows; "
-                "`python -m swarm_rl.bag recover BAG` reads what it wrote")  # fmt: skip
+                "`python -m swarm_harness.bag recover BAG` reads what it wrote")  # fmt: skip

@@ -7,9 +7,9 @@ Modules (no rclpy; floats only where the tables are computed, on the host):
 - `learner`: the batched fixed CT-UCB1 learners and the integer council;
 - `modular`: the modular method's fixed mode (quantised settings, decide, learn);
 - `reference`: the same rules for one robot in plain Python ints (replays a trace);
-- `header`: the C header ``firmware/swarm_tables.h``;
-- `trace`: decision traces of real runs, the equivalence tests' input.
+- `header`: the C header ``firmware/swarm_tables.h``.
 
-``python -m swarm_rl.fixedpoint header|trace ...`` (see ``--help``). The rules:
+Decision traces of real runs, the equivalence tests' input, are a harness's
+(`swarm_harness.firmware`). ``python -m swarm_rl.fixedpoint header`` (see ``--help``). The rules:
 docs/model.md, section "The fixed-point modular learner".
 """

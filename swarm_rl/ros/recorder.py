@@ -53,8 +53,8 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rosbags.rosbag2 import StoragePlugin, Writer
 from swarm_msgs.msg import Announce
 
+from swarm_contracts.provenance import code_version, settings_hash_of
 from swarm_contracts.ros import runtime, topics
-from swarm_rl.experiments.provenance import code_version, settings_hash_of
 from swarm_rl.ros.announcer import Announcer
 from swarm_rl.ros.bagtypes import TypeStore, bag_qos, message_class
 

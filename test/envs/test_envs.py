@@ -1,4 +1,4 @@
-"""swarm_rl.envs: the PettingZoo and Gymnasium environments over the world."""
+"""swarm_harness.envs: the PettingZoo and Gymnasium environments over the world."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test
 
-from swarm_rl.envs import OBS_SIZE, ForagingParallelEnv, ForagingVectorEnv
+from swarm_harness.envs import OBS_SIZE, ForagingParallelEnv, ForagingVectorEnv
 
 
 def homing(obs: np.ndarray, rng: np.random.Generator) -> np.ndarray:

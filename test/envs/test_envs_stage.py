@@ -1,4 +1,4 @@
-"""swarm_rl.envs.stage: the paper's decision problem as a PettingZoo environment."""
+"""swarm_harness.envs.stage: the paper's decision problem as a PettingZoo environment."""
 
 from __future__ import annotations
 
@@ -7,8 +7,8 @@ import threading
 import pytest
 from pettingzoo.test import parallel_api_test
 
-from swarm_rl.envs import ForagingStageEnv
-from swarm_rl.envs.example import main as example_main
+from swarm_harness.envs import ForagingStageEnv
+from swarm_harness.envs.example import main as example_main
 
 
 def test_parallel_api() -> None:

@@ -16,10 +16,10 @@ from sim_world.config import load_world_config
 from sim_world.world import WorldBatch
 from swarm_contracts.configio import from_mapping
 from swarm_contracts.types import Command
-from swarm_rl.experiments.protocol import robot_config, run_task
-from swarm_rl.experiments.schema import Experiment
-from swarm_rl.experiments.store import FRESH_COLUMNS
-from swarm_rl.experiments.sweep import Task, expand
+from swarm_harness.experiments.protocol import robot_config, run_task
+from swarm_harness.experiments.schema import Experiment
+from swarm_harness.experiments.store import FRESH_COLUMNS
+from swarm_harness.experiments.sweep import Task, expand
 from swarm_rl.persistence import runtime_copy
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 

@@ -12,12 +12,12 @@ from pathlib import Path
 import pytest
 
 from swarm_contracts.configio import ConfigError, with_overrides
-from swarm_rl.experiments.analysis import index_rows
-from swarm_rl.experiments.claims import check_claims
-from swarm_rl.experiments.plots import plot_all
-from swarm_rl.experiments.report import render_report
-from swarm_rl.experiments.schema import load_experiment
-from swarm_rl.experiments.sweep import RunSpec, expand
+from swarm_harness.experiments.analysis import index_rows
+from swarm_harness.experiments.claims import check_claims
+from swarm_harness.experiments.plots import plot_all
+from swarm_harness.experiments.report import render_report
+from swarm_harness.experiments.schema import load_experiment
+from swarm_harness.experiments.sweep import RunSpec, expand
 
 PAPER = Path(__file__).resolve().parents[2] / "config" / "experiments" / "paper.yaml"
 BASE = {"arena1": 100.0, "arena2": 50.0, "arena3": 130.0}
@@ -187,7 +187,7 @@ def test_each_readings_effect_against_its_base(experiment, tmp_path: Path) -> No
 
 
 def test_measured_causes_stand_beside_their_claims(experiment, tmp_path: Path) -> None:
-    from swarm_rl.experiments.report import load_notes
+    from swarm_harness.experiments.report import load_notes
 
     notes_file = tmp_path / "notes.yaml"
     notes_file.write_text("3: >-\n  the council's\n  bound\n")
@@ -225,7 +225,7 @@ def test_results_made_before_the_fresh_control_say_so(experiment, tmp_path: Path
 
 
 def test_the_memory_table_matches_measured_bytes_to_the_variant_that_ran() -> None:
-    from swarm_rl.experiments.memory_table import _measured
+    from swarm_harness.experiments.memory_table import _measured
 
     rows = {
         "a": {"method": "modular", "robot": "{}", "learner_bytes": 2088},

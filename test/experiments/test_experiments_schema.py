@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 
 from swarm_contracts.configio import ConfigError, with_overrides
-from swarm_rl.experiments.schema import load_experiment
-from swarm_rl.experiments.sweep import expand, lines_of, make_tasks
+from swarm_harness.experiments.schema import load_experiment
+from swarm_harness.experiments.sweep import expand, lines_of, make_tasks
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "config" / "experiments" / "paper.yaml"
@@ -181,7 +181,7 @@ def test_repeated_reading_names_are_an_error(tmp_path: Path) -> None:
 
 
 def test_a_bad_override_key_fails_before_anything_runs(tmp_path: Path) -> None:
-    from swarm_rl.experiments.runner import run_sweep
+    from swarm_harness.experiments.runner import run_sweep
 
     text = GOOD + "readings: [{name: default}, {name: typo, robot: {council.sigmaa: 1}}]\n"
     experiment = load_experiment(write(tmp_path, text))  # the schema does not check keys

@@ -7,8 +7,8 @@ import math
 import pytest
 from scipy import stats as scipy_stats
 
-from swarm_rl.experiments.stats import beyond, greater, holm, paired_interval, tost
-from swarm_rl.experiments.verdicts import Check, judge
+from swarm_harness.experiments.stats import beyond, greater, holm, paired_interval, tost
+from swarm_harness.experiments.verdicts import Check, judge
 
 
 def test_greater_is_the_one_sided_welch_test() -> None:

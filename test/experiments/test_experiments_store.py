@@ -8,8 +8,8 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from swarm_rl.experiments.analysis import convergence_hours, point
-from swarm_rl.experiments.store import SCHEMA, ResultStore
+from swarm_harness.experiments.analysis import convergence_hours, point
+from swarm_harness.experiments.store import SCHEMA, ResultStore
 
 
 def row(run_id: str, pucks: int, wall: float = 1.0) -> dict:
@@ -67,7 +67,7 @@ def test_convergence_hours() -> None:
 def test_new_columns_round_trip_and_old_stores_read_as_null(tmp_path: Path) -> None:
     import pyarrow as pa
 
-    from swarm_rl.experiments.store import FRESH_COLUMNS
+    from swarm_harness.experiments.store import FRESH_COLUMNS
 
     store = ResultStore(tmp_path / "new")
     fresh = row("a", 5)
@@ -92,10 +92,10 @@ def test_new_columns_round_trip_and_old_stores_read_as_null(tmp_path: Path) -> N
 
 def test_resuming_onto_another_code_version_is_refused(tmp_path: Path) -> None:
     from swarm_contracts.configio import from_mapping
-    from swarm_rl.experiments.cli import main
-    from swarm_rl.experiments.provenance import MixedVersionsError, code_version
-    from swarm_rl.experiments.runner import run_sweep
-    from swarm_rl.experiments.schema import Experiment
+    from swarm_contracts.provenance import MixedVersionsError, code_version
+    from swarm_harness.experiments.cli import main
+    from swarm_harness.experiments.runner import run_sweep
+    from swarm_harness.experiments.schema import Experiment
 
     experiment = from_mapping(Experiment, {
         "name": "one", "sweep": {"arenas": ["arena1"], "robots": [4], "seeds": {"count": 1}},
@@ -121,7 +121,7 @@ def test_resuming_onto_another_code_version_is_refused(tmp_path: Path) -> None:
 
 
 def test_commits_with_the_same_sources_are_one_version() -> None:
-    from swarm_rl.experiments.provenance import SOURCES, _git, same_sources
+    from swarm_contracts.provenance import SOURCES, _git, same_sources
 
     head = _git("rev-parse", "HEAD")
     if head is None:

@@ -16,13 +16,13 @@ from pathlib import Path
 
 import pytest
 
-from swarm_rl.experiments.cli import main
-from swarm_rl.experiments.protocol import run_task
-from swarm_rl.experiments.provenance import code_version
-from swarm_rl.experiments.runner import run_sweep
-from swarm_rl.experiments.schema import load_experiment
-from swarm_rl.experiments.store import RESULT_COLUMNS, ResultStore
-from swarm_rl.experiments.sweep import Task, expand, make_tasks
+from swarm_contracts.provenance import code_version
+from swarm_harness.experiments.cli import main
+from swarm_harness.experiments.protocol import run_task
+from swarm_harness.experiments.runner import run_sweep
+from swarm_harness.experiments.schema import load_experiment
+from swarm_harness.experiments.store import RESULT_COLUMNS, ResultStore
+from swarm_harness.experiments.sweep import Task, expand, make_tasks
 
 TINY = """
 name: tiny
@@ -114,7 +114,7 @@ def test_end_to_end_results_figures_report(
 
 def test_killed_sweep_resumes(tiny: Path, reference: Path, tmp_path: Path, source_env) -> None:
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "swarm_rl.experiments", "run", str(tiny)]
+    command = [sys.executable, "-m", "swarm_harness.experiments", "run", str(tiny)]
     command += ["--out", str(out), "--workers", "1", "--no-progress"]
     process = subprocess.Popen(command, env=source_env, start_new_session=True)
     try:
@@ -138,7 +138,7 @@ def test_a_killed_sweep_leaves_no_worker_processes(tiny: Path, tmp_path: Path, s
     # OOM killer would): its pool workers and queue manager must stop too.
     from proctree import alive, descendants
 
-    command = [sys.executable, "-m", "swarm_rl.experiments", "run", str(tiny)]
+    command = [sys.executable, "-m", "swarm_harness.experiments", "run", str(tiny)]
     command += ["--out", str(tmp_path / "out"), "--workers", "2", "--no-progress"]
     process = subprocess.Popen(command, env=source_env)
     try:

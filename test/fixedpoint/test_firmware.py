@@ -1,6 +1,6 @@
 """The C learner of firmware/ decides as the Python fixed mode, bit for bit (issue 16).
 
-Traces come from `swarm_rl.fixedpoint.trace` (real runs of the batched fixed
+Traces come from `swarm_harness.firmware.trace` (real runs of the batched fixed
 mode; their D records carry its action and votes). The host build, the same
 build under UBSan + ASan and the ATmega328P build under simavr replay them;
 every stage's action and votes must be identical. A missing toolchain
@@ -15,7 +15,8 @@ import subprocess
 
 import pytest
 
-from swarm_rl.fixedpoint import firmware, trace
+from swarm_harness.firmware import build as firmware
+from swarm_harness.firmware import trace
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ The run: arena 1, 36 robots, seed 3, 420 simulated seconds with learning
 on, the modular method in fixed point (`ucb.arithmetic: fixed`). Its
 collision stages (at least 10,000) are decided
 
-1. by the batched Python mode, in process (`swarm_rl.fixedpoint.trace`,
+1. by the batched Python mode, in process (`swarm_harness.firmware.trace`,
    whose D records carry its action and votes and every stage's inputs);
 2. by the ROS controllers, one process per robot, through the launcher,
    as recorded in the bag's decision records;
@@ -24,8 +24,9 @@ from pathlib import Path
 import pytest
 
 from swarm_contracts.ros import lifeline
-from swarm_rl.bag.reader import read_run
-from swarm_rl.fixedpoint import firmware, trace
+from swarm_harness.bag.reader import read_run
+from swarm_harness.firmware import build as firmware
+from swarm_harness.firmware import trace
 from swarm_rl.ros.processes import child_environment
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]

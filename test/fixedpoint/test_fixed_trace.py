@@ -1,6 +1,6 @@
 """The fixed mode's decisions in a real run replay identically through the scalar reference.
 
-A trace (`swarm_rl.fixedpoint.trace.record`) holds every stage's inputs and
+A trace (`swarm_harness.firmware.trace.record`) holds every stage's inputs and
 the batched mode's action and votes; `reference.replay` recomputes them one
 robot at a time in plain Python ints, from the spec's rules (issue 16).
 """
@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from sim_world import WorldBatch, load_world_config
-from swarm_rl.fixedpoint import reference, trace
+from swarm_harness.firmware import trace
+from swarm_rl.fixedpoint import reference
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.testing import select_rows
 

@@ -195,7 +195,7 @@ def test_fixed_point_decisions_pinned() -> None:
     Integer arithmetic only, so no CPU, numpy build or dispatch level may change a
     bit of it (the tables are computed once with fmath and np.sqrt, both exact).
     """
-    from swarm_rl.fixedpoint import trace
+    from swarm_harness.firmware import trace
 
     lines = trace.record(
         robots=12, seeds=(2,), ticks=400, overrides={"council.sigma_unit": "step"}

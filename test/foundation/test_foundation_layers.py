@@ -1,17 +1,17 @@
-"""The layers (issue 14, docs/architecture.md): who may import whom, read from the source.
+"""The layers (issues 14, 26; docs/architecture.md): who may import whom, read from the source.
 
 Every module's imports are walked with `ast` (nothing is executed):
-``swarm_contracts`` imports neither core; the world (`sim_world`) never imports
-the robot (`swarm_rl`); the robot core never imports the world; the controller
-node (`swarm_rl/ros/`) imports from the world only what `ALLOWED` names, each
-with its reason. The old module paths of the contracts (`sim_world.configio`, ...)
-are aliases for outside users: the project's own code never imports them.
+``swarm_contracts`` imports neither core nor the harnesses; the world
+(`sim_world`) never imports the robot (`swarm_rl`); the robot, its controller
+node included, never imports the world; neither core imports the harnesses
+(`swarm_harness`), which compose the two. The controller node imports from the
+world only what `ALLOWED` names, each with its reason. `sim_world` keeps no
+alias modules for the contracts' old paths.
 """
 
 from __future__ import annotations
 
 import ast
-import importlib
 import os
 import subprocess
 import sys
@@ -22,9 +22,6 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 
-ROBOT_HARNESSES = ("swarm_rl/ros/", "swarm_rl/experiments/", "swarm_rl/envs/", "swarm_rl/bag/")
-"""Parts of `swarm_rl` that run the world next to the robots; the rest is the robot core."""
-
 ALLOWED: dict[tuple[str, str], str] = {
     ("swarm_rl/ros/controller.py", "sim_world.config"): (
         "at start-up, before any arena is heard, the controller checks that its robot ids "
@@ -34,33 +31,29 @@ ALLOWED: dict[tuple[str, str], str] = {
     ("swarm_rl/ros/controller.py", "sim_world.capacity"): (
         "the same start-up check of the robot ids (`check_fits`, no compiled kernel)"
     ),
-    ("swarm_rl/fixedpoint/trace.py", "sim_world"): (
-        "a harness like experiments/: it runs the in-process world to record the firmware "
-        "equivalence traces (`python -m swarm_rl.fixedpoint trace`); no controller imports it"
-    ),
 }
 """Named exceptions to the rules below: (path prefix, imported module) -> why."""
 
 RULES: list[tuple[str, tuple[str, ...], tuple[str, ...], str]] = [
-    ("swarm_contracts/", (), ("sim_world", "swarm_rl"), "the contracts import neither core"),
+    (
+        "swarm_contracts/",
+        (),
+        ("sim_world", "swarm_rl", "swarm_harness"),
+        "the contracts import neither core nor the harnesses",
+    ),
     (
         "swarm_contracts/",
         ("swarm_contracts/ros/",),
         ("swarm_contracts.ros",),
         "the contracts' plain part never needs their ROS part (rclpy)",
     ),
-    ("sim_world/", (), ("swarm_rl",), "the world never imports the robot"),
-    ("swarm_rl/", ROBOT_HARNESSES, ("sim_world",), "the robot core never imports the world"),
-    ("swarm_rl/ros/", (), ("sim_world",), "the controller node never imports the world"),
+    ("sim_world/", (), ("swarm_rl", "swarm_harness"), "the world never imports the robot"),
+    ("swarm_rl/", (), ("sim_world", "swarm_harness"), "the robot never imports the world"),
+    ("swarm_harness/", (), ("rclpy",), "the harnesses run in-process, without DDS"),
 ]
 """(path prefix, except under these prefixes, forbidden modules, the rule in words)."""
 
-MOVED = [f"sim_world.{m}" for m in ("types", "configio", "seeding", "fmath")] + [
-    f"sim_world.ros.{m}" for m in ("names", "runtime", "params", "topics", "lifeline", "settings")
-]
-"""The old paths of the contracts (issue 14): aliases for outside users only."""
-
-PROJECT = ("swarm_contracts", "sim_world", "swarm_rl", "launch_scripts", "bench", "test", "tools")
+PACKAGES = ("swarm_contracts", "sim_world", "swarm_rl", "swarm_harness")
 
 
 def imported_modules(path: Path, root: Path = ROOT) -> Iterator[tuple[int, str]]:
@@ -84,11 +77,7 @@ def _within(name: str, module: str) -> bool:
 def violations(root: Path = ROOT) -> list[str]:
     """Every import that breaks a rule in `RULES` and is not in `ALLOWED`."""
     found = []
-    paths = [
-        p
-        for top in ("swarm_contracts", "sim_world", "swarm_rl")
-        for p in root.glob(f"{top}/**/*.py")
-    ]
+    paths = [p for top in PACKAGES for p in root.glob(f"{top}/**/*.py")]
     for path in sorted(paths):
         rel = path.relative_to(root).as_posix()
         for prefix, excepted, forbidden, rule in RULES:
@@ -100,21 +89,6 @@ def violations(root: Path = ROOT) -> list[str]:
                 )
                 if not allowed and any(_within(name, module) for module in forbidden):
                     found.append(f"{rel}:{line}: imports {name} ({rule})")
-    return found
-
-
-def alias_uses(root: Path = ROOT) -> list[str]:
-    """Imports of the old paths of the contracts by the project's own code."""
-    aliases = {f"{name.replace('.', '/')}.py" for name in MOVED}
-    found = []
-    for top in PROJECT:
-        for path in sorted((root / top).rglob("*.py")):
-            rel = path.relative_to(root).as_posix()
-            if rel in aliases or path == Path(__file__).resolve():
-                continue  # the aliases themselves, and the tests of them below
-            for line, name in imported_modules(path, root):
-                if any(_within(name, old) for old in MOVED):
-                    found.append(f"{rel}:{line}: imports {name}")
     return found
 
 
@@ -132,24 +106,14 @@ def test_every_exception_is_still_needed() -> None:
     assert used == set(ALLOWED), f"exceptions no longer needed: {set(ALLOWED) - used}"
 
 
-def test_the_project_never_uses_the_old_paths() -> None:
-    found = alias_uses()
-    assert not found, "import these from swarm_contracts:\n" + "\n".join(found)
-
-
-@pytest.mark.parametrize("old", MOVED)
-def test_the_old_paths_are_the_new_modules(old: str) -> None:
-    new = old.replace("sim_world", "swarm_contracts", 1)
-    assert importlib.import_module(old) is importlib.import_module(new)
-
-
-def test_old_names_are_the_same_objects() -> None:
-    from sim_world.configio import Config
-    from sim_world.types import Observation
-    from swarm_contracts.configio import Config as NewConfig
-    from swarm_contracts.types import Observation as NewObservation
-
-    assert Observation is NewObservation and Config is NewConfig
+def test_the_world_keeps_no_alias_modules() -> None:
+    # issue 26: the contracts' old paths (sim_world.types, sim_world.ros.topics, ...) are gone
+    aliases = [
+        path.relative_to(ROOT).as_posix()
+        for path in sorted(ROOT.glob("sim_world/**/*.py"))
+        if "sys.modules[__name__]" in path.read_text()
+    ]
+    assert aliases == []
 
 
 @pytest.mark.parametrize(
@@ -164,6 +128,11 @@ def test_old_names_are_the_same_objects() -> None:
         ("swarm_rl/ros/controller.py", "from sim_world.world import World\n"),
         ("swarm_rl/ros/controller.py", "from sim_world import config, world\n"),
         ("swarm_rl/fixedpoint/arith.py", "from sim_world import World\n"),
+        ("swarm_rl/robot.py", "from swarm_harness.experiments import protocol\n"),
+        ("swarm_rl/ros/recorder.py", "import swarm_harness.bag.reader\n"),
+        ("sim_world/ros/arena.py", "from swarm_harness import envs\n"),
+        ("swarm_contracts/provenance.py", "import swarm_harness\n"),
+        ("swarm_harness/bag/reader.py", "import rclpy\n"),
     ],
 )
 def test_the_check_would_catch_a_forbidden_import(tmp_path: Path, where: str, source: str) -> None:
@@ -206,7 +175,7 @@ def test_the_controller_loads_no_compiled_kernels() -> None:
 def test_the_contracts_and_the_world_package_load_no_compiled_kernels() -> None:
     # sim_world's lazy __getattr__: its types and settings come without numba and pymunk.
     imports = (
-        "import sim_world, sim_world.configio, sim_world.types, swarm_contracts.configio, "
+        "import sim_world, swarm_contracts.configio, "
         "swarm_contracts.seeding, swarm_contracts.fmath, swarm_contracts.types\n"
         "from sim_world import Observation, load_world_config"
     )

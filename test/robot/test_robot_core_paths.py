@@ -208,7 +208,7 @@ def test_compiled_draws_are_numpys() -> None:
 
 
 def test_a_method_replaced_after_construction_is_the_one_that_runs() -> None:
-    """swarm_rl.envs.stage sets its own method on a random-method batch: it must decide."""
+    """swarm_harness.envs.stage sets its own method on a random-method batch: it must decide."""
     from swarm_rl.methods import RandomMethod
     from swarm_rl.testing import scripted_observation
 

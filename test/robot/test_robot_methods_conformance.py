@@ -10,9 +10,9 @@ import pytest
 import yaml
 
 from swarm_contracts.configio import ConfigError, from_mapping, load, with_overrides
+from swarm_harness.experiments.schema import Experiment
 from swarm_rl import conformance, registry
 from swarm_rl.config import RobotConfig, default_config_path
-from swarm_rl.experiments.schema import Experiment
 from swarm_rl.robot import RobotBatch
 
 ROOT = Path(__file__).resolve().parents[2]

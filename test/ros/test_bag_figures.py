@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from swarm_rl.bag.plots import robot_colours, rolling_mean
-from swarm_rl.bag.render import legend_handles
+from swarm_harness.bag.plots import robot_colours, rolling_mean
+from swarm_harness.bag.render import legend_handles
 
 
 def test_rolling_mean_is_the_mean_of_the_last_values() -> None:

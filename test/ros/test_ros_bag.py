@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import yaml
 
-from swarm_rl.experiments.provenance import code_version
+from swarm_contracts.provenance import code_version
 from swarm_rl.ros.processes import Group, child_environment, executable
 
 pytestmark = pytest.mark.ros
@@ -78,8 +78,8 @@ def test_bag_is_mcap_with_metadata_and_every_topic(bag: Path) -> None:
     assert version.split("+")[0] == code_version().split("+")[0] and len(version) >= 12
     # and the settings, hashed as results rows hash them (config_hash)
     from sim_world import load_world_config
+    from swarm_contracts.provenance import settings_hash
     from swarm_rl.config import load_robot_config
-    from swarm_rl.experiments.provenance import settings_hash
 
     expected_hash = settings_hash(load_world_config(None, "arena1"), load_robot_config())
     assert info["custom_data"]["swarm_rl.settings_hash"] == expected_hash
@@ -140,7 +140,7 @@ def test_bag_cli_summary_plots_and_render(bag: Path, tmp_path: Path) -> None:
     import subprocess
 
     def cli(*args: str) -> str:
-        argv = [sys.executable, "-m", "swarm_rl.bag", *args]
+        argv = [sys.executable, "-m", "swarm_harness.bag", *args]
         done = subprocess.run(
             argv, env=child_environment(), capture_output=True, text=True, timeout=120
         )
@@ -152,7 +152,7 @@ def test_bag_cli_summary_plots_and_render(bag: Path, tmp_path: Path) -> None:
     assert sum(t["count"] for t in figures["topics"].values()) == info["message_count"]
     assert figures["robots"] == ROBOTS
     # Stopped mid-run, the bag may end inside a tick: only its last tick may miss robots.
-    from swarm_rl.bag.reader import read_run
+    from swarm_harness.bag.reader import read_run
 
     run = read_run(bag)
     assert figures["missing_observations"] == int(np.isnan(run.pose[-1, :, 0]).sum()) < ROBOTS
@@ -169,14 +169,14 @@ def test_bag_cli_summary_plots_and_render(bag: Path, tmp_path: Path) -> None:
 def test_bag_cli_rejects_a_directory_without_a_bag(tmp_path: Path) -> None:
     import subprocess
 
-    done = subprocess.run([sys.executable, "-m", "swarm_rl.bag", "summary", str(tmp_path)],
+    done = subprocess.run([sys.executable, "-m", "swarm_harness.bag", "summary", str(tmp_path)],
                           env=child_environment(), capture_output=True, text=True)  # fmt: skip
     assert done.returncode == 2 and "no rosbag2 bag here" in done.stderr
 
 
 def test_vote_counts_keep_only_the_learners_that_saw_a_robot() -> None:
-    from swarm_rl.bag.plots import vote_counts
-    from swarm_rl.bag.reader import Decisions, Run
+    from swarm_harness.bag.plots import vote_counts
+    from swarm_harness.bag.reader import Decisions, Run
 
     votes = np.array([[0, 1, 2, 3, 4, 5, 6, 7], [5, 1, 2, 3, 4, 6, 6, 7]])
     state = np.zeros((2, 8), dtype=np.int64)
@@ -229,8 +229,8 @@ def test_offered_qos_is_recorded_for_topics_seen_before_their_publisher(tmp_path
 
 
 def test_a_recorders_bag_cut_off_mid_write_is_recovered(bag: Path, tmp_path: Path) -> None:
-    from swarm_rl.bag.reader import read_run
-    from swarm_rl.bag.recover import recover
+    from swarm_harness.bag.reader import read_run
+    from swarm_harness.bag.recover import recover
 
     (mcap,) = bag.glob("*.mcap")
     data = mcap.read_bytes()

@@ -1,4 +1,4 @@
-"""`python -m swarm_rl.bag recover`: a readable bag from a truncated MCAP file.
+"""`python -m swarm_harness.bag recover`: a readable bag from a truncated MCAP file.
 
 The bags are written by rosbags, cut off as a recorder killed mid-write leaves
 them, recovered, and read back by the mcap library (which wrote neither).
@@ -18,8 +18,8 @@ from mcap_ros2.decoder import DecoderFactory
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
 
-from swarm_rl.bag.reader import BagError
-from swarm_rl.bag.recover import recover
+from swarm_harness.bag.reader import BagError
+from swarm_harness.bag.recover import recover
 
 STORE = get_typestore(Stores.ROS2_KILTED)
 MESSAGES = 4000
@@ -109,7 +109,7 @@ def test_bad_input_is_one_line_and_loses_nothing(original, tmp_path: Path, sourc
     junk.write_bytes(b"not a bag at all")
     with pytest.raises(BagError, match="not an MCAP file"):
         recover(junk, tmp_path / "out")
-    command = [sys.executable, "-m", "swarm_rl.bag", "recover", str(junk), "--out", "x"]
+    command = [sys.executable, "-m", "swarm_harness.bag", "recover", str(junk), "--out", "x"]
     done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, env=source_env)
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()
@@ -117,7 +117,7 @@ def test_bad_input_is_one_line_and_loses_nothing(original, tmp_path: Path, sourc
 
 def test_the_command_line_reports_what_it_kept(original, tmp_path: Path, source_env) -> None:
     bag, _ = original
-    command = [sys.executable, "-m", "swarm_rl.bag", "recover", str(bag), "--out", "new"]
+    command = [sys.executable, "-m", "swarm_harness.bag", "recover", str(bag), "--out", "new"]
     done = subprocess.run(
         command, capture_output=True, text=True, cwd=tmp_path, env=source_env, check=True
     )

@@ -67,7 +67,7 @@ def test_the_bag_tools_still_read_the_run(run: Path) -> None:
     custom = meta["rosbag2_bagfile_information"]["custom_data"]
     assert custom["swarm_rl.log_time"] == "sim" and float(custom["swarm_rl.wall_seconds"]) > 0
     done = subprocess.run(
-        [sys.executable, "-m", "swarm_rl.bag", "summary", str(run), "--json"],
+        [sys.executable, "-m", "swarm_harness.bag", "summary", str(run), "--json"],
         cwd=ROOT, env=child_environment(), capture_output=True, text=True, timeout=120,
         check=False,
     )  # fmt: skip

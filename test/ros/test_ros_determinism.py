@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm_rl.bag.reader import read_run
+from swarm_harness.bag.reader import read_run
 
 pytestmark = pytest.mark.ros
 ROOT = Path(__file__).resolve().parents[2]

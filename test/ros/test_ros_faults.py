@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm_rl.bag.reader import read_run
+from swarm_harness.bag.reader import read_run
 from swarm_rl.ros.processes import Group, child_environment, executable
 
 pytestmark = pytest.mark.ros

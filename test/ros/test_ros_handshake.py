@@ -116,7 +116,7 @@ def _outside_controller(robot: int, protocol=None):
 def test_a_controller_without_decisions_starts_a_recorded_run(group: Group, tmp_path: Path):
     import rclpy
 
-    from swarm_rl.bag.reader import read_run
+    from swarm_harness.bag.reader import read_run
 
     group.start("recorder", _argv(RECORDER, "--out", str(tmp_path / "bag"), "--robots", "2"))
     group.start("c0", _argv(CONTROLLER, "--robot-id", "0"))
@@ -258,4 +258,4 @@ def test_the_launcher_reports_a_dead_recorder_in_one_line(tmp_path: Path) -> Non
     assert launcher.returncode == 3, output
     assert "Traceback" not in output, output
     lines = [line for line in output.splitlines() if "recorder died" in line]
-    assert len(lines) == 1 and "swarm_rl.bag recover" in lines[0], output
+    assert len(lines) == 1 and "swarm_harness.bag recover" in lines[0], output

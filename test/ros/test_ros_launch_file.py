@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from swarm_rl.bag.reader import read_run
+from swarm_harness.bag.reader import read_run
 from swarm_rl.ros.processes import Group, child_environment, executable
 
 pytestmark = pytest.mark.ros

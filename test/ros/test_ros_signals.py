@@ -20,7 +20,7 @@ from pathlib import Path
 import pytest
 from proctree import alive, descendants
 
-from swarm_rl.bag.reader import read_run
+from swarm_harness.bag.reader import read_run
 from swarm_rl.ros.processes import child_environment
 
 pytestmark = pytest.mark.ros

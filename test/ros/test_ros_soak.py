@@ -29,7 +29,7 @@ import pytest
 from proctree import alive, command_line, descendants, rss_kib
 
 from swarm_contracts.ros import lifeline
-from swarm_rl.bag.reader import read_run
+from swarm_harness.bag.reader import read_run
 from swarm_rl.ros.processes import Group, child_environment
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]

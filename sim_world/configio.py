@@ -1,7 +1,0 @@
-"""Moved to swarm_contracts.configio (issue 14): the old path is an alias of the new module."""
-
-import sys
-
-import swarm_contracts.configio as _moved
-
-sys.modules[__name__] = _moved

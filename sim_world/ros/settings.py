@@ -1,7 +1,0 @@
-"""Moved to swarm_contracts.ros.settings (issue 14): the old path is an alias of the new module."""
-
-import sys
-
-import swarm_contracts.ros.settings as _moved
-
-sys.modules[__name__] = _moved
