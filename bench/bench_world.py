@@ -30,7 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout
 from machine_info import describe
 
 from sim_world import Command, WorldBatch, load_world_config
-from sim_world.physics import Arena
+from sim_world.physics import ArenaSpace
 from sim_world.placement import start_poses
 from swarm_contracts.configio import with_overrides
 from swarm_contracts.seeding import world_rng
@@ -156,9 +156,9 @@ def compare_readings(config, batched, args) -> int:
 
 
 def physics_only(config, robots: int = 36, ticks: int = 2000) -> float:
-    """Microseconds per tick of `Arena.step` alone, robots driving straight at top speed."""
+    """Microseconds per tick of `ArenaSpace.step` alone, robots driving straight at top speed."""
     poses = start_poses(config, robots, world_rng(0))
-    arena = Arena(config, poses)
+    arena = ArenaSpace(config, poses)
     arena.drive[:robots, 0] = config.robot.max_linear * np.cos(poses[:, 2])
     arena.drive[:robots, 1] = config.robot.max_linear * np.sin(poses[:, 2])
     out = np.empty((robots, 3))

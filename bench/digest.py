@@ -40,6 +40,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout first
 
+from machine_info import describe
+
 from sim_world import Command, WorldBatch, load_world_config
 from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
@@ -230,6 +232,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.ticks < 1:
         parser.error("--ticks must be positive")
+    print(describe(), flush=True)  # digests depend on no CPU, but a check names its machine
     lines = []
     cases = CASES[:3] if args.quick else CASES
     for name, arena, overrides, robots, worlds, seed in cases:

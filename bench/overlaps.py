@@ -22,6 +22,8 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout first
 
+from machine_info import describe
+
 from sim_world import Command, WorldBatch, load_world_config
 from sim_world.kernels import hold_back
 from swarm_contracts.configio import with_overrides
@@ -81,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     pair, wall = worst_overlaps(
         config, args.robots, args.ticks, args.scenario, args.seed, not args.no_wall_hold_back
     )
-    print(" ".join(sys.argv))
+    print(describe())
     print(f"worst overlap: robots {1000 * pair:.1f} mm, wall {1000 * wall:.1f} mm")
     return 0
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import faulthandler
 import logging
 import os
 import re
@@ -42,6 +43,20 @@ rclpy's executor shutdown or ``rclpy.shutdown()`` now and then never
 returns (seen about once in 30 controller stops, 16 processes on 2 cores);
 everything worth keeping is saved before `finish`, so the process then exits
 with the status it would have had."""
+GIL_GRACE = 2.0
+"""Seconds after a deadline at which a watchdog that needs no Python ends the process.
+
+The deadlines above are Python timers: they need the GIL, and a teardown can
+hang in C++ with the GIL held (Fast DDS's ``DataWriterImpl`` destructor inside
+``rcl_publisher_fini``, seen with ``py-spy dump --native``), where no Python
+thread ever runs again. `faulthandler`'s watchdog is a C thread: at the
+deadline plus this grace it writes every thread's Python stack to stderr and
+exits with status 1."""
+
+
+def _backstop(seconds: float) -> None:
+    """Arm the watchdog that needs no GIL (one per process: a new one replaces the old)."""
+    faulthandler.dump_traceback_later(seconds + GIL_GRACE, exit=True, file=sys.__stderr__)
 
 
 def _give_up(name: str) -> None:
@@ -78,6 +93,7 @@ class StopFlag:
                 watchdog = threading.Timer(STOP_DEADLINE, _give_up, (name,))
                 watchdog.daemon = True
                 watchdog.start()
+                _backstop(STOP_DEADLINE)
             self.set(signal.Signals(signum).name)
 
         for signum in STOP_SIGNALS:
@@ -165,13 +181,15 @@ def finish(executor: Executor | None = None, code: int = 0) -> None:
     after the terminal's) must not kill the process halfway through its
     clean exit. A teardown that has not returned after `TEARDOWN_DEADLINE`
     s ends the process with status `code` (what the caller exits with next),
-    naming the hang on stderr.
+    naming the hang on stderr; one that hangs with the GIL held is ended
+    `GIL_GRACE` s later by `faulthandler` (its stacks on stderr, status 1).
     """
     for signum in STOP_SIGNALS:
         signal.signal(signum, signal.SIG_IGN)
     watchdog = threading.Timer(TEARDOWN_DEADLINE, _teardown_hung, (code,))
     watchdog.daemon = True
     watchdog.start()
+    _backstop(TEARDOWN_DEADLINE)
     try:
         if executor is not None:
             executor.shutdown(timeout_sec=1.0)
@@ -179,6 +197,7 @@ def finish(executor: Executor | None = None, code: int = 0) -> None:
             rclpy.shutdown()
     finally:
         watchdog.cancel()
+        faulthandler.cancel_dump_traceback_later()
 
 
 def _teardown_hung(code: int) -> None:

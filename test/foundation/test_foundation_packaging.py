@@ -15,8 +15,8 @@ ROOT = Path(__file__).resolve().parents[2]
 ROS_PACKAGES = ("sim_world", "swarm_rl")
 EXECUTABLES = {"sim_world": ["arena"], "swarm_rl": ["controller", "recorder"]}
 """What users type after `ros2 run <package>`."""
-CORES = ("swarm_contracts", "sim_world", "swarm_rl")
-"""The Python packages installed; each keeps rclpy and messages in its ros/ subpackage."""
+CORES = ("swarm_contracts", "sim_world", "swarm_rl", "swarm_harness")
+"""The installed Python packages (contracts, the two cores, the harnesses); rclpy only in ros/."""
 
 
 @pytest.fixture(autouse=True)

@@ -189,3 +189,29 @@ def test_a_hung_rclpy_teardown_ends_the_process_with_its_status() -> None:
     assert done.returncode == 3, done.stdout + done.stderr
     assert "finish returned" not in done.stdout
     assert "teardown did not return in 0.5 s" in done.stderr, done.stderr
+
+
+GIL_HELD = """
+import ctypes
+from swarm_contracts.ros import runtime
+runtime.TEARDOWN_DEADLINE, runtime.GIL_GRACE = 0.5, 0.5
+
+class Hanging:  # a teardown stuck in C with the GIL held (Fast DDS's, issue 25)
+    def shutdown(self, timeout_sec=None):
+        ctypes.PyDLL(None).sleep(120)  # a PyDLL call keeps the GIL: no Python thread runs
+
+runtime.finish(Hanging(), 3)
+print("finish returned")
+"""
+
+
+def test_a_teardown_hung_with_the_gil_held_still_ends_and_shows_where() -> None:
+    # the Python timer of the test above never runs here; faulthandler's C thread does
+    start = time.monotonic()
+    done = subprocess.run([sys.executable, "-c", GIL_HELD], env=child_environment(),
+                          capture_output=True, text=True, timeout=60)  # fmt: skip
+    assert time.monotonic() - start < 60
+    assert done.returncode == 1, done.stdout + done.stderr
+    assert "finish returned" not in done.stdout
+    assert "Timeout (0:00:01)!" in done.stderr, done.stderr
+    assert "in shutdown" in done.stderr and "in finish" in done.stderr, done.stderr
