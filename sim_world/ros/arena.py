@@ -119,7 +119,7 @@ class ArenaNode(Node):
         )  # fmt: skip
 
     def _on_command(self, robot: int, msg: RobotCommand) -> None:
-        self.lockstep.offer(robot, msg, self.handshake.refused(msg.sender))
+        self.lockstep.offer(robot, msg, self.handshake.standing(robot, msg.sender))
 
     def _on_twist(self, robot: int, msg: Twist) -> None:
         self.lockstep.offer_twist(robot, msg.linear.x, msg.angular.z)

@@ -108,9 +108,9 @@ class ArenaHandshake:
         self.alive = info.alive_count
         self.recheck_at = time.monotonic() + RECHECK
 
-    def refused(self, sender: int) -> bool:
-        """True when `sender`'s announcement was refused (its commands are dropped)."""
-        return sender in self.roster.refused
+    def standing(self, robot: int, sender: int) -> str:
+        """Why `sender`'s commands for `robot` are dropped, '' if not (`Roster.standing`)."""
+        return self.roster.standing(robot, sender)
 
     # ---- start-up --------------------------------------------------------------
     def unmatched(self) -> list[int]:

@@ -23,6 +23,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from sim_world.ros import roster
 from sim_world.ros.conversions import CommandLimits
 from sim_world.ros.lockstep import CommandCollector
 from swarm_contracts.ros.settings import ArenaNodeConfig
@@ -33,7 +34,8 @@ DUPLICATED = "duplicate controller"  # the stop reason when a robot has two cont
 RECORDER_LOST = "recorder lost"  # the stop reason when a recorder died during the run
 DURATION = "duration reached"  # the stop reason at the end of arena.duration
 NO_SENDER = "no_sender"  # a command with sender 0: dropped, counted
-REFUSED = "refused_sender"  # a command from a sender whose announcement was refused
+REFUSED = roster.REFUSED  # a command from a sender whose announcement was refused
+UNANNOUNCED = roster.UNANNOUNCED  # from a sender never announced for that robot
 
 
 class Transport(Protocol):
@@ -126,12 +128,18 @@ class LockstepRun:
         self.started = transport.now()
 
     # ---- what comes in ---------------------------------------------------------
-    def offer(self, robot: int, msg: Any, refused: bool = False) -> None:
-        """Take a command message for robot `robot`; `refused`: its sender was refused."""
+    def offer(self, robot: int, msg: Any, standing: str = "") -> None:
+        """Take a command message for robot `robot`.
+
+        `standing` is why its sender may not drive the robot ('' when it may:
+        `Roster.standing`, refused or unannounced); such commands are counted
+        under that name and dropped, so a stray sender can neither drive a
+        robot nor pass for its second controller and stop the run.
+        """
         if not msg.sender:  # the protocol requires it: without it duplicates go unseen
             self.collector.count(robot, NO_SENDER)
-        elif refused:
-            self.collector.count(robot, REFUSED)
+        elif standing:
+            self.collector.count(robot, standing)
         else:
             self.collector.offer(robot, msg, self.transport.now(), msg.sender)
 

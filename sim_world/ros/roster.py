@@ -21,6 +21,11 @@ from swarm_msgs.msg import Announce
 
 from swarm_contracts.ros.protocol import PROTOCOL
 
+REFUSED = "refused_sender"
+"""The fault count of commands from a sender whose announcement was refused."""
+UNANNOUNCED = "unannounced_sender"
+"""The fault count of commands from a sender never announced for that robot in this run."""
+
 ROLES = {
     Announce.ROLE_ARENA: "arena",
     Announce.ROLE_CONTROLLER: "controller",
@@ -102,6 +107,18 @@ class Roster:
                 return (f"{who} announced robots {ranges(outside) or 'none'}; this world "
                         f"has robots 0-{self.robots - 1}")  # fmt: skip
         return ""
+
+    def standing(self, robot: int, sender: int) -> str:
+        """Why commands for `robot` from `sender` are dropped ('' when they are not).
+
+        Only a controller announced for that robot in this run may drive it: a
+        refused sender's commands are `REFUSED`, those of a sender that never
+        announced itself for the robot `UNANNOUNCED` (a stray or foreign node:
+        counted and dropped, never taken for a second controller).
+        """
+        if sender in self.refused:
+            return REFUSED
+        return "" if sender in self.controllers.get(robot, ()) else UNANNOUNCED
 
     def missing(self) -> list[int]:
         """Robots no controller announced itself for in this run."""

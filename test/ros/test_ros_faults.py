@@ -144,9 +144,15 @@ def test_every_controller_stalled_at_once_is_waited_for_again_once_it_answers(
 
 
 class _Rogue:
-    """Answers robot 1's observations with every kind of bad command, then a good one."""
+    """Answers robot 1's observations with every kind of bad command, then a good one.
+
+    Also sends two commands per tick for robot 0, which has a controller of its
+    own, from a sender that never announced itself (issue 25: that once stopped
+    the run as "duplicate controller").
+    """
 
     SENDER = 0x5EED
+    STRAY = 0xBAD
 
     def __init__(self) -> None:
         from outside import Announcement
@@ -162,6 +168,7 @@ class _Rogue:
             RobotObservation, "observation", self.answer, topics.LOCKSTEP
         )
         self.announcement = Announcement(self.node, 1, self.SENDER, ["/robot_1/command"])
+        self.stray = self.node.create_publisher(RobotCommand, "/robot_0/command", topics.LOCKSTEP)
 
     def _send(self, tick: int, linear=0.05, angular=0.0, robot=1, led=1, sender=SENDER) -> None:
         msg = self.make(tick=tick, robot_id=robot, led_state=led, sender=sender)
@@ -177,6 +184,10 @@ class _Rogue:
         self._send(tick, led=200)
         self._send(tick, sender=0)  # no sender: dropped (it would hide a duplicate)
         self._send(tick, linear=7.0)  # over-speed: clamped, and used
+        for _ in range(2):
+            stray = self.make(tick=tick, robot_id=0, led_state=1, sender=self.STRAY)
+            stray.twist.linear.x = 0.2
+            self.stray.publish(stray)
 
 
 def test_malformed_commands_are_counted_not_fatal(group: Group, tmp_path: Path) -> None:
@@ -207,7 +218,10 @@ def test_malformed_commands_are_counted_not_fatal(group: Group, tmp_path: Path) 
         assert rogue_faults[reason] >= 50, (reason, rogue_faults)
     assert rogue_faults["not_finite"] >= 100
     assert "timeout" not in rogue_faults  # its clamped command counted as an answer
-    assert "0" not in summary["faults_per_robot"]
+    # robot 0's own controller drove it; the stray sender's commands were only counted
+    assert set(summary["faults_per_robot"]["0"]) == {"unannounced_sender"}, summary
+    assert summary["faults_per_robot"]["0"]["unannounced_sender"] >= 50
+    assert summary["duplicated"] == [] and summary["stopped"] != "duplicate controller"
 
 
 def test_missing_controller_is_named_at_start_up(group: Group, tmp_path: Path) -> None:

@@ -277,8 +277,19 @@ def test_markers_status_and_commands_without_sender() -> None:
     run, transport, _ = _run(ticks=25, marker_period=1.0, status_period=0.5)
     msg = RobotCommand(tick=0, robot_id=0, sender=0)
     run.offer(0, msg)
-    run.offer(1, RobotCommand(tick=0, robot_id=1, sender=5), refused=True)
+    run.offer(1, RobotCommand(tick=0, robot_id=1, sender=5), lr.REFUSED)
     summary = run.run(Stop())
     assert transport.published("markers") == [0, 10, 20]  # every simulated second
     assert len(transport.published("status")) == 5 + 1  # every 0.5 s from the first tick, final
     assert summary["faults"] == {lr.NO_SENDER: 1, lr.REFUSED: 1}
+
+
+def test_commands_of_an_unannounced_sender_are_counted_never_a_second_controller() -> None:
+    # issue 25: two stray commands on /robot_1/command stopped a run as "duplicate controller"
+    run, _, _ = _run(ticks=5)
+    for tick in (0, 0, 1):
+        run.offer(1, RobotCommand(tick=tick, robot_id=1, sender=77), lr.UNANNOUNCED)
+    summary = run.run(Stop())
+    assert summary["stopped"] != lr.DUPLICATED and summary["duplicated"] == []
+    assert summary["faults"] == {lr.UNANNOUNCED: 3}
+    assert summary["ticks"] == 5

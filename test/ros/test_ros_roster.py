@@ -58,3 +58,18 @@ def test_a_recorder_that_leaves_is_withdrawn() -> None:
     recorder.leaving = True
     roster.offer(recorder, Announce.ROLE_RECORDER)
     assert roster.recorders == {} and list(roster.left) == [3]
+
+
+def test_only_a_controller_announced_for_the_robot_may_drive_it() -> None:
+    from sim_world.ros.roster import REFUSED, UNANNOUNCED
+
+    roster = Roster(robots=2, run=RUN)
+    roster.offer(_controller(0, 5), Announce.ROLE_CONTROLLER)
+    roster.offer(_controller(1, 0), Announce.ROLE_CONTROLLER)  # sender 0: refused
+    roster.offer(_controller(1, 9, protocol=9), Announce.ROLE_CONTROLLER)
+    assert roster.standing(0, 5) == ""
+    assert roster.standing(1, 5) == UNANNOUNCED  # announced, but for another robot
+    assert roster.standing(0, 77) == UNANNOUNCED  # never announced (issue 25: a stray command)
+    assert roster.standing(0, 9) == REFUSED
+    roster.offer(_controller(0, 6, run=0), Announce.ROLE_CONTROLLER)  # not yet of this run
+    assert roster.standing(0, 6) == UNANNOUNCED
