@@ -296,6 +296,8 @@ def run(options: argparse.Namespace) -> int:
     if code not in (0, None, RECORDER_LOST_STATUS) and options.quiet:
         _show_arena_errors(logs / "arena.log")  # what went wrong, without opening the log
     if code == RECORDER_LOST_STATUS and not options.no_record:
+        for line in [line for line in group.tail("recorder") if " ERROR: " in line][-1:]:
+            print(f"[swarm] recorder: {line}", flush=True)  # its cause, e.g. a full disk
         print(f"[swarm] the recorder died during the run (exit {group.exit_codes()['recorder']}); "
               f"the arena stopped the run (status {code}); read what it wrote with: python -m "
               f"swarm_harness.bag recover {options.out / 'bag'} --out {options.out / 'recovered'}",

@@ -234,7 +234,10 @@ def main(args: list[str] | None = None) -> None:
         summary["faults"] or "none",
     )
     if options.summary:
-        options.summary.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
+        try:
+            options.summary.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
+        except OSError as error:  # a full disk: one line, the run's status stands
+            log.error("cannot write --summary %s: %s", options.summary, error.strerror)
     if summary["stopped"] == DUPLICATED:
         log.error(
             "more than one controller publishes commands for robots %s; each robot id must "

@@ -11,6 +11,7 @@ import subprocess
 import sys
 import threading
 import time
+from collections import deque
 from pathlib import Path
 from types import FrameType
 from typing import IO
@@ -83,10 +84,23 @@ def executable(package: str, name: str) -> str:
     return str(path)
 
 
-def _pump(stream: IO[bytes], log: IO[bytes], echo: bool) -> None:
+TAIL = 20
+"""Lines of each process's output kept in memory (`Group.tail`), whatever its log can hold."""
+
+
+def _pump(stream: IO[bytes], log: IO[bytes] | None, echo: bool, tail: deque[bytes]) -> None:
+    # The pipe is drained to the end whatever happens to the log: a child whose
+    # pipe fills up would block on its next line (a full disk must not hang a run).
     for line in iter(stream.readline, b""):
-        log.write(line)
-        log.flush()
+        tail.append(line)
+        if log is not None:
+            try:
+                log.write(line)
+                log.flush()
+            except OSError as error:
+                print(f"[swarm] cannot write {log.name}: {error.strerror}; that process's "
+                      "output is dropped from here on", file=sys.stderr, flush=True)  # fmt: skip
+                log = None
         if echo:
             sys.stdout.buffer.write(line)
             sys.stdout.flush()
@@ -104,6 +118,7 @@ class Group:
         self.logs, self.env = logs, env
         self.procs: dict[str, subprocess.Popen] = {}
         self._threads: list[threading.Thread] = []
+        self._tails: dict[str, deque[bytes]] = {}
 
     def start(self, name: str, argv: list[str], echo: bool = False) -> None:
         """Start process `name`; its output goes to its log (and to stdout with `echo`)."""
@@ -115,9 +130,14 @@ class Group:
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
         )
-        thread = threading.Thread(target=_pump, args=(proc.stdout, log, echo), daemon=True)
+        tail = self._tails[name] = deque(maxlen=TAIL)
+        thread = threading.Thread(target=_pump, args=(proc.stdout, log, echo, tail), daemon=True)
         thread.start()
         self.procs[name], self._threads = proc, [*self._threads, thread]
+
+    def tail(self, name: str) -> list[str]:
+        """The last `TAIL` lines process `name` printed (kept even when its log is not)."""
+        return [line.decode(errors="replace").rstrip() for line in self._tails.get(name, ())]
 
     def wait(self, name: str, timeout: float | None = None) -> int:
         """Wait for process `name` to exit (at most `timeout` s); its exit code."""

@@ -84,6 +84,8 @@ class Recorder(Node):
         self.subscriptions_by_topic: dict[str, object] = {}
         self.robots = robots
         self.closed = False
+        self.failed = ""
+        """Why the bag could not be written ('' while it can): then the recorder stops."""
         self.controllers: dict[int, Announce] = {}  # sender -> newest announcement
         self.announced = 0  # the run id this recorder announced itself for
         self.create_subscription(Announce, topics.ANNOUNCE, self._on_controller,
@@ -185,7 +187,12 @@ class Recorder(Node):
         self.first_ns = self.first_ns or now
         if topic == topics.CLOCK:
             self.clock_ns = clock_nanoseconds(data)
-        self.writer.write(self.connections[topic], self.clock_ns if self.sim_time else now, data)
+        stamp = self.clock_ns if self.sim_time else now
+        try:
+            self.writer.write(self.connections[topic], stamp, data)
+        except OSError as error:  # a full disk, a lost mount: what is written stays readable
+            self.failed, self.closed = error.strerror or str(error), True
+            return
         self.counts[topic] += 1
 
     def wall_seconds(self) -> float:
@@ -229,14 +236,12 @@ def main(args: list[str] | None = None) -> None:
     executor = runtime.make_executor()
     executor.add_node(node)
     try:
-        runtime.spin(executor, stop)
+        runtime.spin(executor, stop, lambda: node.failed and stop.set("write failed"))
     finally:
         node.closed = True
-        node.announcer.leave()  # stopped on purpose: the arena need not stop the run
-        if hashes := node.settings_hashes():
-            writer.set_custom_data("swarm_rl.settings_hash", hashes)
-        writer.set_custom_data("swarm_rl.wall_seconds", f"{node.wall_seconds():.3f}")
-        writer.close()
+        if not node.failed:  # stopped on purpose: the arena need not stop the run
+            node.announcer.leave()
+        _close(writer, node, options.out)
         total = sum(node.counts.values())
         log.info(
             "bag %s closed (%s): %d messages on %d topics",
@@ -246,7 +251,29 @@ def main(args: list[str] | None = None) -> None:
             len(node.counts),
         )
         node.destroy_node()
-        runtime.finish(executor)
+        runtime.finish(executor, 1 if node.failed else 0)
+    if node.failed:
+        raise SystemExit(1)
+
+
+def _close(writer: Writer, node: Recorder, out: Path) -> None:
+    """Close the bag; a failed write (or close) is one line naming the cause and the cure.
+
+    A recorder that cannot write does not withdraw its announcement: the arena
+    then takes it for lost and stops the run (one line and the recover command),
+    instead of running on unrecorded.
+    """
+    try:
+        if hashes := node.settings_hashes():
+            writer.set_custom_data("swarm_rl.settings_hash", hashes)
+        writer.set_custom_data("swarm_rl.wall_seconds", f"{node.wall_seconds():.3f}")
+        writer.close()
+    except OSError as error:
+        node.failed = node.failed or error.strerror or str(error)
+    if node.failed:
+        log.error("cannot write the bag %s: %s; the run is stopped, and `python -m "
+                  "swarm_harness.bag recover %s` reads what was written", out, node.failed,
+                  out)  # fmt: skip
 
 
 if __name__ == "__main__":
