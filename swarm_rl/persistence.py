@@ -22,7 +22,11 @@ no pickled objects) holding
 A file that is not such an archive, is damaged (zip CRC), has another format
 or version, another method, state representation or action count, or
 arrays of other shapes or types raises `LearnerStateError` naming the file
-and what differs. Nothing is loaded partially: every check runs first.
+and what differs. Reads are bounded before anything is decompressed (issue
+25: a 2 MB zip bomb once took 2.3 GB): at most `MAX_ENTRIES` members and
+`MAX_BYTES` uncompressed in all. Loaded tables are checked too: every
+floating-point learner array finite and within `VALUE_LIMIT`, every count
+non-negative. Nothing is loaded partially: every check runs first.
 """
 
 from __future__ import annotations
@@ -40,6 +44,15 @@ if TYPE_CHECKING:
 
 FORMAT = "swarm_rl.robot_state"
 VERSION = 1
+MAX_ENTRIES = 256
+"""Members an archive may hold (a batch's file has a few dozen)."""
+MAX_BYTES = 1 << 30
+"""Uncompressed bytes an archive may hold in all (720 robots' largest tables are ~10 MB)."""
+VALUE_LIMIT = 1e12
+"""Largest magnitude of a stored learner value. Rewards are seconds of stage time (or rates
+of them); a 12 h run's tables stay below 1e5, so a value beyond this is damage, not learning."""
+UNSEEN = {"rate_min": np.inf, "rate_max": -np.inf}
+"""Learner arrays whose "nothing seen yet" is an infinity (CT-UCB1's range of rates)."""
 
 
 class LearnerStateError(ValueError):
@@ -85,11 +98,14 @@ def save(batch: RobotBatch, path: str | os.PathLike[str], *, runtime: bool = Tru
 
 def read(path: str | os.PathLike[str]) -> tuple[dict, dict[str, np.ndarray]]:
     """The header and arrays of a state file, checked for format, version and consistency."""
+    _check_bounds(path)
     try:
         with np.load(path, allow_pickle=False) as archive:
             data = {name: archive[name] for name in archive.files}
-    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as error:
-        raise LearnerStateError(f"{path}: not a readable learner state file: {error}") from None
+    except Exception as error:  # untrusted bytes: numpy's .npy parser raises many kinds
+        kind = type(error).__name__
+        message = f"{path}: not a readable learner state file ({kind}: {error})"
+        raise LearnerStateError(message) from None
     if "header" not in data:
         raise LearnerStateError(f"{path}: no header: not a {FORMAT} file")
     try:
@@ -112,7 +128,45 @@ def read(path: str | os.PathLike[str]) -> tuple[dict, dict[str, np.ndarray]]:
                 f"{path}: array {name} is {arr.dtype.str}{list(arr.shape)}, header says "
                 f"{meta['dtype']}{meta['shape']}"
             )
+    _check_values(path, data)
     return header, data
+
+
+def _check_bounds(path: str | os.PathLike[str]) -> None:
+    """LearnerStateError unless `path`'s zip directory promises a bounded read."""
+    try:
+        with zipfile.ZipFile(path) as archive:
+            members = archive.infolist()
+    except (OSError, zipfile.BadZipFile, ValueError, EOFError, NotImplementedError) as error:
+        raise LearnerStateError(f"{path}: not a readable learner state file: {error}") from None
+    if len(members) > MAX_ENTRIES:
+        raise LearnerStateError(f"{path}: {len(members)} members, at most {MAX_ENTRIES} read")
+    total = sum(member.file_size for member in members)
+    if total > MAX_BYTES:  # zipfile stops decompressing a member at its declared size
+        raise LearnerStateError(
+            f"{path}: {total:,} bytes uncompressed, at most {MAX_BYTES:,} read (a zip bomb?)"
+        )
+
+
+def _check_values(path: object, data: dict[str, np.ndarray]) -> None:
+    """LearnerStateError for a learner array with NaN, inf, huge values or negative counts."""
+    for name, arr in data.items():
+        if not name.startswith("learner/") or arr.size == 0:
+            continue
+        if arr.dtype.kind == "f":
+            finite = np.isfinite(arr)
+            if name[8:] in UNSEEN:
+                finite |= arr == UNSEEN[name[8:]]
+            if not finite.all():
+                raise LearnerStateError(f"{path}: learner array {name[8:]} holds NaN or inf")
+            biggest = np.abs(arr[np.isfinite(arr)]).max(initial=0.0)
+            if biggest > VALUE_LIMIT:
+                raise LearnerStateError(
+                    f"{path}: learner array {name[8:]} holds {biggest:.3g}, beyond any "
+                    f"value the model gives (|x| <= {VALUE_LIMIT:g})"
+                )
+        elif arr.dtype.kind == "i" and "count" in name and (arr < 0).any():
+            raise LearnerStateError(f"{path}: learner array {name[8:]} holds negative counts")
 
 
 def _check_compatible(batch: RobotBatch, header: dict, path: object) -> None:

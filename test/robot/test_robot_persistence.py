@@ -134,3 +134,58 @@ def test_wrong_version_and_format_are_errors(tmp_path):
         np.savez(path, header=np.array(json.dumps(header)))
         with pytest.raises(LearnerStateError, match=message):
             make().load(path)
+
+
+def test_every_flipped_byte_is_a_one_line_error(tmp_path):
+    # issue 25: a byte-flipped file printed a traceback (numpy's header parser,
+    # zipfile's version check); now every damaged byte is a LearnerStateError
+    good = tmp_path / "good.npz"
+    make().save(good)
+    data = good.read_bytes()
+    path = tmp_path / "flipped.npz"
+    for where in range(0, len(data), 7):
+        damaged = bytearray(data)
+        damaged[where] ^= 0xFF
+        path.write_bytes(bytes(damaged))
+        try:
+            read(path)
+        except LearnerStateError as error:
+            assert str(error).startswith(str(path)) and "\n" not in str(error)
+
+
+def test_a_zip_bomb_is_refused_before_it_is_decompressed(tmp_path, monkeypatch):
+    from swarm_rl import persistence
+
+    monkeypatch.setattr(persistence, "MAX_BYTES", 4 << 20)  # the same rule at a test's size
+    path = tmp_path / "bomb.npz"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
+        archive.writestr("header.npy", b"\0" * (8 << 20))  # 8 MB of zeros: about 8 KB on disk
+    assert path.stat().st_size < 64 << 10
+    with pytest.raises(LearnerStateError, match="zip bomb"):
+        read(path)
+    with zipfile.ZipFile(path, "w") as archive:
+        for i in range(persistence.MAX_ENTRIES + 1):
+            archive.writestr(f"m{i}.npy", b"")
+    with pytest.raises(LearnerStateError, match="members"):
+        read(path)
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "message"),
+    [
+        ("values", np.nan, "NaN or inf"),
+        ("values", np.inf, "NaN or inf"),
+        ("values", 1e308, "beyond any value"),
+        ("rate_min", -np.inf, "NaN or inf"),  # its 'nothing seen' is +inf, never -inf
+        ("counts", -3, "negative counts"),
+    ],
+)
+def test_tables_with_impossible_values_are_refused(tmp_path, name, value, message):
+    batch = make()
+    batch.learner_arrays()[name].flat[0] = value
+    path = tmp_path / "bad.npz"
+    batch.save(path)
+    with pytest.raises(LearnerStateError, match=message):
+        make().load(path, policy_only=True)
+    make().save(path)  # a fresh batch's tables (rate_min +inf, rate_max -inf) load
+    make().load(path, policy_only=True)
