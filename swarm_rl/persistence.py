@@ -50,7 +50,7 @@ MAX_BYTES = 1 << 30
 """Uncompressed bytes an archive may hold in all (720 robots' largest tables are ~10 MB)."""
 VALUE_LIMIT = 1e12
 """Largest magnitude of a stored learner value. Rewards are seconds of stage time (or rates
-of them); a 12 h run's tables stay below 1e5, so a value beyond this is damage, not learning."""
+of them), and 1e12 s is some 30,000 years: a value beyond it is damage, not learning."""
 UNSEEN = {"rate_min": np.inf, "rate_max": -np.inf}
 """Learner arrays whose "nothing seen yet" is an infinity (CT-UCB1's range of rates)."""
 
