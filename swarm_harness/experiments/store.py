@@ -10,6 +10,11 @@ Layout of a results directory::
 Reading takes the union of both, one row per run id. `compact` folds the
 parts into results.parquet (sorted by run id, so the file is reproducible)
 and removes them.
+
+Every file is checked as it is read (issue 25): one that is not Parquet, is
+truncated or damaged, lacks a column every store has had, or holds values no
+run can produce raises `StoreError`, one line naming the file and what is
+wrong, before anything of the store is written.
 """
 
 from __future__ import annotations
@@ -19,9 +24,17 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import pyarrow as pa
+import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-__all__ = ["SCHEMA", "ResultStore"]
+from swarm_contracts.configio import ConfigError
+
+__all__ = ["SCHEMA", "ResultStore", "StoreError"]
+
+
+class StoreError(ConfigError):
+    """A results file that cannot be read as one: the message names it and says why."""
+
 
 _ARM = (
     ("completed", pa.int64()),
@@ -90,6 +103,13 @@ config_hash: a hash of the run's resolved world and robot configurations.
 Stores written before a column existed read it as null.
 """
 
+LATER_COLUMNS = (
+    "reading", "completed", "total_c_s", "total_p_s", "c_fraction", "mean_reward",
+    *FRESH_COLUMNS, "code_version", "config_hash",
+)  # fmt: skip
+"""Columns added after the first stores were written: those read them as null."""
+REQUIRED_COLUMNS = tuple(name for name in SCHEMA.names if name not in LATER_COLUMNS)
+"""Columns every results file has had: a file without one is damaged or foreign."""
 PROVENANCE_COLUMNS = ("wall_seconds", "code_version")
 RESULT_COLUMNS = tuple(name for name in SCHEMA.names if name not in PROVENANCE_COLUMNS)
 """Columns that are a deterministic function of the run's settings."""
@@ -117,14 +137,35 @@ class ResultStore:
         return final
 
     def _files(self) -> list[Path]:
+        if self.root.exists() and not self.root.is_dir():
+            raise StoreError(f"{self.root}: not a results directory (a file)")
+        for path, want in ((self.main, "a file"), (self.parts, "a directory")):
+            if path.exists() and path.is_dir() != (path == self.parts):
+                raise StoreError(f"{path}: a results store has {want} here")
         files = [self.main] if self.main.exists() else []
         if self.parts.exists():
             files += sorted(self.parts.glob("*.parquet"))
         return files
 
+    def _read(self, path: Path, columns: list[str] | None = None) -> pa.Table:
+        """`path`'s rows (all SCHEMA columns, or `columns`), checked (see the module docstring)."""
+        try:
+            names = pq.read_schema(path).names
+            missing = [name for name in REQUIRED_COLUMNS if name not in names]
+            if missing:
+                raise StoreError(f"{path}: lacks the column(s) {', '.join(missing)}: "
+                                 "not a results file of this project, or damaged")  # fmt: skip
+            table = pq.read_table(path, schema=SCHEMA, columns=columns)
+        except StoreError:
+            raise
+        except (OSError, pa.ArrowException) as error:  # not Parquet, truncated, bad bytes
+            raise StoreError(f"{path}: not a readable results file: {error}") from None
+        _check_values(path, table)
+        return table
+
     def table(self) -> pa.Table:
         """Every finished run, one row per run id, sorted by run id."""
-        tables = [pq.read_table(path, schema=SCHEMA) for path in self._files()]
+        tables = [self._read(path) for path in self._files()]
         if not tables:
             return SCHEMA.empty_table()
         table = pa.concat_tables(tables)
@@ -141,17 +182,14 @@ class ResultStore:
         """Ids of the finished runs."""
         ids: set[str] = set()
         for path in self._files():
-            ids.update(pq.read_table(path, columns=["run_id"]).column(0).to_pylist())
+            ids.update(self._read(path, ["run_id"]).column(0).to_pylist())
         return ids
 
     def versions(self) -> set[str | None]:
         """The code versions of the stored rows (None: a row without one, e.g. an old store)."""
         found: set[str | None] = set()
         for path in self._files():
-            if "code_version" not in pq.read_schema(path).names:
-                found.add(None)
-                continue
-            found.update(pq.read_table(path, columns=["code_version"]).column(0).to_pylist())
+            found.update(self._read(path, ["code_version"]).column(0).to_pylist())
         return found
 
     def rows(self) -> list[dict]:
@@ -170,3 +208,20 @@ class ResultStore:
         for path in sorted(self.parts.glob("*.parquet")) if self.parts.exists() else ():
             path.unlink()
         return table.num_rows
+
+
+_AT_LEAST = {"robots": 1, "seed": 0, "pucks": 0, "pucks_learning": 0, "stages": 0}
+"""Columns whose values no run makes smaller (a null is an older store's, or a
+non-learning method's)."""
+
+
+def _check_values(path: Path, table: pa.Table) -> None:
+    """StoreError for a row no run can produce: no run id, or a count out of range."""
+    names = set(table.column_names)
+    if "run_id" in names and table.column("run_id").null_count:
+        raise StoreError(f"{path}: {table.column('run_id').null_count} row(s) without a run id")
+    for name, low in _AT_LEAST.items():
+        if name in names and table.num_rows:
+            smallest = pc.min(table.column(name)).as_py()
+            if smallest is not None and smallest < low:
+                raise StoreError(f"{path}: column {name} holds {smallest}, below {low}")

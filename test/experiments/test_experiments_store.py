@@ -138,3 +138,71 @@ def test_commits_with_the_same_sources_are_one_version() -> None:
             break
     assert not same_sources("0123456789ab+dirty.abc", head.strip()[:12])
     assert not same_sources("swarm_rl 0.1.0", head.strip()[:12])
+
+
+def _damaged_stores(tmp_path: Path) -> dict[str, Path]:
+    """A results directory per kind of damage (issue 25), each with a good part beside it."""
+    import pyarrow as pa
+
+    good = tmp_path / "good"
+    ResultStore(good).append([row("a", 1), row("b", 2)], "t1")
+    ResultStore(good).compact()
+    ResultStore(good).append([row("c", 3)], "t2")
+    data = (good / "results.parquet").read_bytes()
+    cases = {
+        "truncated": data[: len(data) // 2],
+        "flipped footer": data[:-4] + b"PAR2",
+        "text": b"run_id,pucks\na,1\n",
+        "empty": b"",
+    }
+    stores = {}
+    for name, content in cases.items():
+        stores[name] = tmp_path / name.replace(" ", "_")
+        stores[name].mkdir()
+        (stores[name] / "results.parquet").write_bytes(content)
+    stores["bad value"] = tmp_path / "bad_value"
+    ResultStore(stores["bad value"]).append([row("a", -5)], "t1")
+    stores["dropped columns"] = tmp_path / "dropped"
+    stores["dropped columns"].mkdir()
+    pq.write_table(
+        pa.table({"run_id": ["a"], "pucks": [1]}), stores["dropped columns"] / "results.parquet"
+    )
+    stores["a directory"] = tmp_path / "directory"
+    (stores["a directory"] / "results.parquet").mkdir(parents=True)
+    stores["damaged part"] = tmp_path / "part"
+    ResultStore(stores["damaged part"]).append([row("a", 1)], "t1")
+    (stores["damaged part"] / "parts" / "t2.parquet").write_bytes(b"PAR1 not really")
+    return stores
+
+
+def _snapshot(root: Path) -> dict[str, bytes]:
+    return {str(p): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}
+
+
+def test_damaged_stores_are_one_line_errors_and_stay_as_they_were(tmp_path, capsys) -> None:
+    from swarm_harness.experiments.cli import main
+
+    experiment = tmp_path / "one.yaml"
+    experiment.write_text(
+        "name: one\nsweep: {arenas: [arena1], robots: [4], seeds: {count: 1}}\n"
+        "protocol: {learning_hours: 0.0, evaluation_minutes: 0.05}\n"
+        "comparisons: [{name: m, methods: [random]}]\n"
+    )
+    good = tmp_path / "ran"
+    assert main(["run", str(experiment), "--out", str(good), "--no-progress"]) == 0
+    for damage, store in _damaged_stores(tmp_path).items():
+        # the experiment as `run` stores it, so plots and report get as far as the rows
+        (store / "experiment.json").write_bytes((good / "experiment.json").read_bytes())
+        before = _snapshot(store)
+        for command in (
+            ["plots", str(store)],
+            ["report", str(store), "--output", str(tmp_path / "report.md")],
+            ["run", str(experiment), "--out", str(store), "--no-progress"],
+        ):
+            capsys.readouterr()
+            assert main(command) == 2, (damage, command)
+            err = capsys.readouterr().err.strip()
+            assert err.startswith("error: ") and "\n" not in err, (damage, command, err)
+            assert str(store) in err and "Traceback" not in err, (damage, err)
+            assert "experiment.json" not in err, (damage, err)  # the rows were read
+        assert _snapshot(store) == before, damage
