@@ -9,15 +9,22 @@ uncompressed (as rosbags writes them), and stops at the first incomplete
 record. The records are parsed by the mcap library; the new bag is written by
 rosbags (summary, index, `metadata.yaml`), with the same topics, types (the
 definitions stored in the file), offered QoS, log times and CDR bytes. The
-damaged file is only read.
+damaged file is only read, one top-level record at a time, so memory stays
+bounded by the largest record (a chunk) whatever the file's size; only a
+regular file is read (a link to a device never ends).
 """
 
 from __future__ import annotations
 
 import io
+import itertools
+import os
+import stat
 import struct
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import BinaryIO
 
 from mcap.exceptions import EndOfFile, McapError
 from mcap.records import Channel, Footer, Message, Schema
@@ -48,33 +55,46 @@ class Recovered:
 
 
 def _mcap_file(source: Path) -> Path:
-    if source.is_file():
-        return source
-    files = sorted(source.glob("*.mcap")) if source.is_dir() else []
-    if len(files) != 1:
-        raise BagError(f"{source}: expected one .mcap file, found {len(files)}")
-    return files[0]
+    if source.is_dir():
+        files = sorted(source.glob("*.mcap"))
+        if len(files) != 1:
+            raise BagError(f"{source}: expected one .mcap file, found {len(files)}")
+        source = files[0]
+    try:
+        mode = os.stat(source).st_mode
+    except OSError as error:
+        raise BagError(f"{source}: {error.strerror}") from None
+    if not stat.S_ISREG(mode):
+        raise BagError(f"{source}: not a regular file (a device or a pipe is never read)")
+    return source
 
 
-def _records(data: bytes) -> tuple[list, bool]:
-    """(the complete records in order, whether the file's footer was read)."""
-    if not data.startswith(MAGIC):
-        raise BagError("not an MCAP file (no magic bytes)")
-    records, pos, footer = [], len(MAGIC), False  # pos: the next top-level record
-    while pos + 9 <= len(data):
-        length = _U64.unpack_from(data, pos + 1)[0]
-        end = pos + 9 + length
-        if end > len(data):  # cut off: keep what a plain chunk still holds
-            if data[pos] == CHUNK:
-                records += _partial_chunk(data[pos + 9 :])
-            break
-        parsed, whole = _parse(data[pos:end])
-        if not whole:
-            break  # a damaged record: keep what came before
-        records += parsed
-        footer = footer or any(isinstance(r, Footer) for r in parsed)
-        pos = end
-    return records, footer
+class _Scan:
+    """The complete top-level records of an MCAP file, read one at a time (`records`)."""
+
+    def __init__(self, handle: BinaryIO, size: int) -> None:
+        self.handle, self.size = handle, size
+        self.footer = False
+        """Whether the file's footer was read (nothing was cut off)."""
+
+    def records(self) -> Iterator:
+        """Each complete record in order; stops at the first cut-off or damaged one."""
+        if self.handle.read(len(MAGIC)) != MAGIC:
+            raise BagError("not an MCAP file (no magic bytes)")
+        pos = len(MAGIC)  # the next top-level record
+        while pos + 9 <= self.size:
+            head = self.handle.read(9)
+            length = _U64.unpack_from(head, 1)[0]
+            if pos + 9 + length > self.size:  # cut off: keep what a plain chunk still holds
+                if head[0] == CHUNK:
+                    yield from _partial_chunk(self.handle.read(self.size - pos - 9))
+                return
+            parsed, whole = _parse(head + self.handle.read(length))
+            if not whole:
+                return  # a damaged record: keep what came before
+            yield from parsed
+            self.footer = self.footer or any(isinstance(r, Footer) for r in parsed)
+            pos += 9 + length
 
 
 def _partial_chunk(content: bytes) -> list:
@@ -110,11 +130,20 @@ def recover(source: str | Path, out: str | Path) -> Recovered:
     if out.exists():
         raise BagError(f"--out {out}: already exists; bags are never overwritten")
     path = _mcap_file(source)
-    try:
-        records, footer = _records(path.read_bytes())
-    except BagError as error:
-        raise BagError(f"{path}: {error}") from None
-    result = Recovered(source, out, complete=footer)
+    with open(path, "rb") as handle:
+        scan = _Scan(handle, os.fstat(handle.fileno()).st_size)
+        try:
+            result = _rewrite(scan, source, out, path)
+        except BagError as error:
+            raise BagError(f"{path}: {error}") from None
+    return result
+
+
+def _rewrite(scan: _Scan, source: Path, out: Path, path: Path) -> Recovered:
+    """Write `scan`'s messages into a new bag at `out`."""
+    records = scan.records()
+    first = next(records, None)  # the magic bytes are checked before `out` is made
+    result = Recovered(source, out)
     store = get_typestore(Stores.ROS2_KILTED)
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
@@ -122,7 +151,7 @@ def recover(source: str | Path, out: str | Path) -> Recovered:
     writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP)
     writer.open()
     try:
-        for record in records:
+        for record in itertools.chain([first] if first is not None else [], records):
             if isinstance(record, Schema):
                 schemas[record.id] = record
             elif isinstance(record, Channel):
@@ -138,6 +167,7 @@ def recover(source: str | Path, out: str | Path) -> Recovered:
         writer.set_custom_data("swarm_rl.recovered_from", str(path))
     finally:
         writer.close()
+    result.complete = scan.footer
     return result
 
 

@@ -25,8 +25,8 @@ STORE = get_typestore(Stores.ROS2_KILTED)
 MESSAGES = 4000
 
 
-def write_bag(path: Path) -> list[tuple[str, int, bytes]]:
-    """A two-topic bag of MESSAGES messages; returns (topic, log time, CDR) in order."""
+def write_bag(path: Path, messages: int = MESSAGES) -> list[tuple[str, int, bytes]]:
+    """A two-topic bag of `messages` messages; returns (topic, log time, CDR) in order."""
     string, twist = STORE.types["std_msgs/msg/String"], STORE.types["geometry_msgs/msg/Twist"]
     vector = STORE.types["geometry_msgs/msg/Vector3"]
     writer = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP)
@@ -34,7 +34,7 @@ def write_bag(path: Path) -> list[tuple[str, int, bytes]]:
     chatter = writer.add_connection("/chatter", "std_msgs/msg/String", typestore=STORE)
     command = writer.add_connection("/cmd_vel", "geometry_msgs/msg/Twist", typestore=STORE)
     written = []
-    for i in range(MESSAGES):
+    for i in range(messages):
         if i % 3:
             msg, kind, conn = string(data=f"message {i} " * 10), "std_msgs/msg/String", chatter
         else:
@@ -113,6 +113,56 @@ def test_bad_input_is_one_line_and_loses_nothing(original, tmp_path: Path, sourc
     done = subprocess.run(command, capture_output=True, text=True, cwd=tmp_path, env=source_env)
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x").exists()
+
+
+def test_a_bag_file_that_never_ends_is_refused_not_read(tmp_path: Path) -> None:
+    # issue 25: a bag whose .mcap was a link to an endless device took 22.8 GB of memory
+    for device in ("/dev/zero", "/dev/urandom"):
+        bag = tmp_path / Path(device).name
+        bag.mkdir()
+        (bag / "run_0.mcap").symlink_to(device)
+        with pytest.raises(BagError, match="not a regular file"):
+            recover(bag, tmp_path / f"out_{bag.name}")
+        assert not (tmp_path / f"out_{bag.name}").exists()
+
+
+def test_recovery_reads_one_record_at_a_time(tmp_path: Path, monkeypatch) -> None:
+    # memory bounded by a record, not the file: the largest single read is one chunk
+    import builtins
+
+    bag = tmp_path / "bag"
+    written = write_bag(bag, 6 * MESSAGES)  # a few chunks
+    (path,) = bag.glob("*.mcap")
+    reads: list[int] = []
+    real_open = builtins.open
+
+    class Counting:
+        def __init__(self, handle):
+            self.handle = handle
+
+        def read(self, n=-1):
+            data = self.handle.read(n)
+            reads.append(len(data))
+            return data
+
+        def __getattr__(self, name):
+            return getattr(self.handle, name)
+
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.handle.close()
+
+    def counting_open(file, mode="r", *args, **kwargs):
+        handle = real_open(file, mode, *args, **kwargs)
+        return Counting(handle) if Path(file) == path and "b" in mode else handle
+
+    monkeypatch.setattr(builtins, "open", counting_open)
+    kept = recover(bag, tmp_path / "out")
+    monkeypatch.undo()
+    assert sum(kept.messages.values()) == len(written)
+    assert len(reads) > 3 and max(reads) < path.stat().st_size / 2, reads
 
 
 def test_the_command_line_reports_what_it_kept(original, tmp_path: Path, source_env) -> None:
