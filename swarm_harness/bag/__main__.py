@@ -63,14 +63,35 @@ def _recover(options: argparse.Namespace) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (2 for a bag that cannot be read)."""
-    options = _parser().parse_args(argv)
+    parser = _parser()
+    options = parser.parse_args(argv)
     if options.command == "recover":
         return _recover(options)
+    if options.command == "render" and options.out.suffix.lower() not in (".png", ".gif"):
+        parser.error(f"render --out {options.out}: a .png sheet or a .gif animation")
     try:
+        _make_room(options)  # before the bag is read: a typo'd --out costs nothing
         run = read_run(options.run, progress=options.progress)
+        return _command(options, run)
     except BagError as error:
         print(f"swarm_harness.bag: {error}", file=sys.stderr)
         return 2
+
+
+def _make_room(options: argparse.Namespace) -> None:
+    """Create the output's directory (plots: --out itself); BagError when it cannot be."""
+    where = getattr(options, "out", None)
+    if where is None:
+        return
+    where = where if options.command == "plots" else where.parent
+    try:
+        where.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise BagError(f"--out {options.out}: cannot create {where}: {error.strerror}") from None
+
+
+def _command(options: argparse.Namespace, run) -> int:
+    """Run `summary`, `plots` or `render` on the bag read."""
     if options.command == "summary":
         from swarm_harness.bag.summary import format_summary, summary
 

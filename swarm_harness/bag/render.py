@@ -18,7 +18,7 @@ import numpy as np
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch
 
-from swarm_harness.bag.reader import Run
+from swarm_harness.bag.reader import BagError, Run
 
 ROBOT_RADIUS = 0.0325  # m, the Krembot (drawing only)
 SEARCHING, CARRYING = "tab:blue", "tab:green"  # the LED states a bag's observations show
@@ -80,7 +80,7 @@ def draw(ax, run: Run, tick: int, trail: float = 5.0) -> None:
 def contact_sheet(run: Run, path: Path, panels: int = 12) -> Path:
     """`panels` evenly spaced moments of the run in one PNG."""
     if not len(run.ticks):
-        raise ValueError(f"{run.path}: no observations recorded; nothing to draw")
+        raise BagError(f"{run.path}: no observations recorded; nothing to draw")
     columns = min(4, panels)
     rows = -(-panels // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(3 * columns, 3 * rows))
@@ -101,7 +101,7 @@ def animation(run: Run, path: Path, fps: int = 10, step: float = 1.0) -> Path:
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     if not len(run.ticks):
-        raise ValueError(f"{run.path}: no observations recorded; nothing to animate")
+        raise BagError(f"{run.path}: no observations recorded; nothing to animate")
     every = max(1, round(step / run.dt))
     frames = list(range(0, len(run.ticks), every))
     fig, ax = plt.subplots(figsize=(4, 4.6))
