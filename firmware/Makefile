@@ -24,7 +24,7 @@ LDFLAGS_AVR = -mmcu=$(MCU) -Wl,--gc-sections
 CFLAGS_RUNNER = -std=gnu99 -Wall -Wextra -Werror -O2 -I/usr/include/simavr
 LIBS_RUNNER = -lsimavr
 
-LEARNER = swarm_learner.c swarm_learner.h swarm_tables.h
+LEARNER = swarm_learner.c swarm_learner.h swarm_tables.h swarm_codes.h
 HOST_SRC = harness_host.c trace.c swarm_learner.c
 
 .PHONY: all host san avr runner unit check clean

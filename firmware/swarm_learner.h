@@ -36,6 +36,10 @@
 
 #include <stdint.h>
 
+/* The settings' codes (SL_REWARD_*, SL_BONUS_*, SL_CREDIT_*, SL_CLEAR_*), generated
+ * from swarm_rl/encodings.py. */
+#include "swarm_codes.h"
+
 #ifndef SL_STATES
 #define SL_STATES 2 /* states per learner (binary: clear / puck ahead, ...) */
 #endif
@@ -43,14 +47,6 @@
 #define SL_ARMS 8     /* eight directions */
 #define SL_KERNEL 5   /* council kernel W[d], d = 0..4 (circular distance) */
 
-/* Reward (sl_config.reward). */
-enum { SL_REWARD_DELTA = 0, SL_REWARD_OMEGA = 1, SL_REWARD_EI = 2 };
-/* Bonus scale (sl_config.bonus_scale). */
-enum { SL_BONUS_RANGE = 0, SL_BONUS_STD = 1 };
-/* Credit (sl_config.credit): each learner's own vote or the executed action. */
-enum { SL_CREDIT_VOTE = 0, SL_CREDIT_EXECUTED = 1 };
-/* A clear sensor's fixed vote (sl_config.clear_vote): its own sector l, or 0. */
-enum { SL_CLEAR_SECTOR = 0, SL_CLEAR_HEADING = 1 };
 
 /* The configuration: every setting quantised once, on a host, by
  * round-half-to-even of x * 65536 (the trace's C record, in this order). */

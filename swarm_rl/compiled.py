@@ -34,7 +34,7 @@ import numpy as np
 
 from swarm_contracts.types import Command
 
-from .methods import DynamicWindowMethod, ModularMethod, RandomMethod
+from . import encodings as enc
 from .records import Decisions
 
 if TYPE_CHECKING:
@@ -45,12 +45,9 @@ CORES = ("auto", "compiled", "python")
 
 
 def one_pass(batch: RobotBatch) -> bool:
-    """Whether `batch`'s method has a whole-tick kernel (modular with float arithmetic,
-    random, dynamic window)."""
-    method = batch.method
-    if type(method) is ModularMethod:
-        return method.fixed is None
-    return type(method) in (RandomMethod, DynamicWindowMethod)
+    """Whether `batch`'s method has a branch in the whole-tick kernel under its settings
+    (`Method.compiled_tick`: modular with float arithmetic, random, dynamic window)."""
+    return batch.method.compiled_tick() is not None
 
 
 def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
@@ -116,10 +113,10 @@ class _Core:
         ip = np.zeros(11, dtype=np.int64)
         ip[k.I_ACTION_TICKS] = batch._action_ticks
         ip[k.I_ESCAPE_TICKS] = batch._escape_ticks
-        ip[k.I_END_WHEN_CLEAR] = batch._end_when_clear
-        ip[k.I_C_UNTIL_FREE] = batch._c_until_free
-        ip[k.I_EXTENDED] = batch._extended
-        ip[k.I_REWARD] = k.REWARD_KINDS[config.reward.kind]
+        ip[k.I_AVOID_END] = enc.AVOIDANCE_END.code(config.avoidance.end)
+        ip[k.I_COLLISION_ENDS] = enc.COLLISION_ENDS.code(config.avoidance.collision_ends)
+        ip[k.I_STATE] = enc.STATE_EXTENDED if batch._extended else enc.STATE_BINARY
+        ip[k.I_REWARD] = enc.REWARD.code(config.reward.kind)
         self._fp, self._ip = fp, ip
         self._radius = np.float32(batch._radius)  # the readings are compared at float32
         self.geometry = batch.geometry
@@ -176,17 +173,18 @@ class OnePassCore(_Core):
         super().__init__(batch)
         config, method = batch.config, batch.method
         ip = self._ip
-        ip[k.I_METHOD] = k.METHODS[method.name]
+        ip[k.I_METHOD] = method.compiled_tick()
         self._fp[k.F_CLEARANCE] = config.avoidance.dynamic_window_clearance
         book = batch._book
-        if ip[k.I_METHOD] == k.METHODS["modular"]:
+        learns = ip[k.I_METHOD] == enc.TICK_MODULAR  # the one branch with a learner
+        if learns:
             learner = method.learner
             self._fp[k.F_RATE] = learner.rate
             self._fp[k.F_EXPLORATION] = learner.exploration
-            ip[k.I_STD] = learner.rate_stats is not None
-            ip[k.I_EXECUTED] = config.council.credit == "executed"
+            ip[k.I_BONUS_SCALE] = enc.BONUS_SCALE.code(learner.bonus_scale)
+            ip[k.I_CREDIT] = method.credit
             ip[k.I_PER_TIME] = method.per_time
-            ip[k.I_SECTOR_VOTE] = config.council.clear_vote == "sector"
+            ip[k.I_CLEAR_VOTE] = enc.CLEAR_VOTE.code(config.council.clear_vote)
             stats = learner.rate_stats if learner.rate_stats is not None else np.zeros((1, 3))
             tables = (learner.values, learner.counts, learner.rate_min, learner.rate_max, stats)
             weights = np.ascontiguousarray(method.kernel, dtype=np.float64)
@@ -194,7 +192,7 @@ class OnePassCore(_Core):
             counts = np.zeros((1, 8, 2, 8), dtype=np.int64)
             tables = (np.zeros((1, 8, 2, 8)), counts, np.zeros(1), np.zeros(1), np.zeros((1, 3)))
             weights = np.ones((8, 8))
-        self._votes = ip[k.I_METHOD] == k.METHODS["modular"]  # else the record has none
+        self._votes = learns  # the other branches' records have no votes
         self._kernel = k.modular_tick
         self._entry = None
         self._buffers = k.decision_buffers

@@ -16,19 +16,28 @@ import numpy as np
 
 from swarm_contracts import fmath
 
+from .encodings import CLEAR_SECTOR, SIGMA_STEP, SIGMA_UNIT
+
 DIRECTIONS = 8
 ANGLES_DEG = np.arange(DIRECTIONS) * 45.0
+_OWN_DIRECTION = np.arange(DIRECTIONS, dtype=np.int64)[None, :]
+_AHEAD = np.zeros((1, DIRECTIONS), dtype=np.int64)  # vectorial action 0: keep going
+
+
+def clear_votes(clear_vote: int) -> np.ndarray:
+    """(1, 8) the fixed votes of clear sensors' learners under ``council.clear_vote``'s code
+    (`swarm_rl.encodings.CLEAR_VOTE`): each sensor's own direction, or the robot's heading."""
+    return _OWN_DIRECTION if clear_vote == CLEAR_SECTOR else _AHEAD
 
 
 def kernel(sigma: float, unit: str) -> np.ndarray:
     """(8, 8) weights: row d is what one vote for direction d adds to each direction."""
-    if unit not in ("deg", "step"):
-        raise ValueError(f"council sigma_unit must be 'deg' or 'step', got {unit!r}")
+    step = SIGMA_UNIT.code(unit) == SIGMA_STEP  # ValueError for another unit
     if not sigma > 0:
         raise ValueError(f"council sigma must be positive, got {sigma!r}")
     diff = np.abs(ANGLES_DEG[:, None] - ANGLES_DEG[None, :])
     diff = np.where(diff > 180.0, 360.0 - diff, diff)
-    if unit == "step":
+    if step:
         diff = diff / 45.0
     return fmath.exp(-0.5 * (diff / sigma) ** 2)
 

@@ -33,6 +33,21 @@ import numpy as np
 from numba import njit
 
 from swarm_contracts import fmath
+from swarm_contracts.types import KIND_ROBOT, KIND_WALL, LED_AVOIDING, LED_CARRYING, LED_SEARCHING
+
+from .encodings import (
+    BONUS_STD,
+    C_ENDS_FORAGING,
+    CLEAR_SECTOR,
+    CREDIT_EXECUTED,
+    END_CLEAR,
+    REWARD_DELTA,
+    REWARD_EI,
+    REWARD_OMEGA,
+    STATE_EXTENDED,
+    TICK_MODULAR,
+    TICK_RANDOM,
+)
 
 __all__ = ["atan2", "log", "modular_tick", "sense_tick", "steer_tick", "warm_up"]
 
@@ -63,23 +78,21 @@ _BIG = np.finfo(np.float64).max  # np.nan_to_num's value for inf
     F_ALPHA,
     F_BETA,
 ) = range(14)  # and F_CLEARANCE
-# the integer parameters `ip`, by index
+# the integer parameters `ip`, by index: counts of ticks, a flag, and the settings'
+# codes (`swarm_rl.encodings`), the method's branch `TICK_*` (ip[I_METHOD]) among them
 (
     I_ACTION_TICKS,
     I_ESCAPE_TICKS,
-    I_END_WHEN_CLEAR,
-    I_C_UNTIL_FREE,
-    I_EXTENDED,
-    I_STD,
-    I_EXECUTED,
+    I_AVOID_END,
+    I_COLLISION_ENDS,
+    I_STATE,
+    I_BONUS_SCALE,
+    I_CREDIT,
     I_REWARD,
     I_PER_TIME,
-    I_SECTOR_VOTE,
+    I_CLEAR_VOTE,
     I_METHOD,
 ) = range(11)
-REWARD_KINDS = {"delta": 0, "omega": 1, "ei": 2}
-METHODS = {"modular": 0, "random": 1, "dynamic_window": 2}
-"""The methods `modular_tick` decides for (ip[I_METHOD])."""
 F_CLEARANCE = 14  # avoidance.dynamic_window_clearance, m
 _DW_ORDER = np.array([0, 1, 7, 2, 6, 3, 5, 4])  # swarm_rl.actions: nearest straight ahead first
 # columns of StageBook.previous (swarm_rl.stages)
@@ -198,9 +211,9 @@ def _choose(values, counts, b, sensor, state, offset, greedy, scale, score):
 @njit(cache=True, inline="always")
 def _reward(kind, c, p, n, alpha, beta):
     """rewards.reward for one stage: C, P s and n robots."""
-    if kind == 0:
+    if kind == REWARD_DELTA:
         return beta * p - alpha * c - float(n - 1) * (alpha + beta) * c
-    if kind == 1:
+    if kind == REWARD_OMEGA:
         return p - c
     total = c + p
     return c / total if total > 0 else 0.0
@@ -212,7 +225,7 @@ def _learn(b, prev, sample, fp, ip, values, counts, rate_min, rate_max, rate_sta
     rate = fp[F_RATE]
     for sensor in range(SENSORS):
         state = prev[sensor]
-        arm = prev[_ACTION] if ip[I_EXECUTED] else prev[SENSORS + sensor]
+        arm = prev[_ACTION] if ip[I_CREDIT] == CREDIT_EXECUTED else prev[SENSORS + sensor]
         old = values[b, sensor, state, arm]
         pulls = counts[b, sensor, state, arm]
         values[b, sensor, state, arm] = sample if pulls == 0 else old + rate * (sample - old)
@@ -220,7 +233,7 @@ def _learn(b, prev, sample, fp, ip, values, counts, rate_min, rate_max, rate_sta
     lo, hi = rate_min[b], rate_max[b]
     rate_min[b] = lo if (lo <= sample or np.isnan(lo)) else sample
     rate_max[b] = hi if (hi >= sample or np.isnan(hi)) else sample
-    if ip[I_STD]:
+    if ip[I_BONUS_SCALE] == BONUS_STD:
         n = rate_stats[b, 0] + 1.0
         delta = sample - rate_stats[b, 1]
         mean = rate_stats[b, 1] + delta / n
@@ -231,7 +244,7 @@ def _learn(b, prev, sample, fp, ip, values, counts, rate_min, rate_max, rate_sta
 @njit(cache=True, inline="always")
 def _scale(b, ip, exploration, rate_min, rate_max, rate_stats):
     """CTUCB1._scale of robot b times the exploration weight."""
-    if ip[I_STD]:
+    if ip[I_BONUS_SCALE] == BONUS_STD:
         spread = 2.0 * math.sqrt(rate_stats[b, 2] / max(rate_stats[b, 0], 1.0))
     else:
         spread = rate_max[b] - rate_min[b]
@@ -261,7 +274,7 @@ def _decide_modular(b, m, learning, block, u, fp, ip, weights, learner, out, wor
     bits = np.int64(u[4] * 16777216.0)  # the method's uniforms are columns 2..5
     scale = _scale(b, ip, fp[F_EXPLORATION], rate_min, rate_max, rate_stats)
     for i in range(SENSORS):
-        votes[i] = i if ip[I_SECTOR_VOTE] else 0
+        votes[i] = i if ip[I_CLEAR_VOTE] == CLEAR_SECTOR else 0
         if block[i]:
             offset = (bits >> (3 * i)) & 7
             votes[i] = _choose(
@@ -310,7 +323,7 @@ def _stage(
             if heading[j] == heading[i]:  # NaN where not blocked: never equal
                 same += 1
             s = 1
-            if ip[I_EXTENDED]:
+            if ip[I_STATE] == STATE_EXTENDED:
                 h = heading[i]
                 h = 0.0 if np.isnan(h) else (_BIG if h > _BIG else (-_BIG if h < -_BIG else h))
                 s = int(np.rint(h / STEP)) % SENSORS + 1
@@ -330,8 +343,8 @@ def _stage(
         totals[b, 1] += c
         totals[b, 2] += p
         totals[b, 3] += value
-        if learning and ip[I_METHOD] == 0:
-            utility = -value if ip[I_REWARD] == 2 else value
+        if learning and ip[I_METHOD] == TICK_MODULAR:
+            utility = -value if ip[I_REWARD] == REWARD_EI else value
             sample = utility / (length * dt) if ip[I_PER_TIME] else utility
             _learn(b, previous[b], sample, fp, ip, values, counts, rate_min, rate_max, rate_stats)
     d_valid[m] = valid
@@ -339,9 +352,9 @@ def _stage(
     d_p[m] = p if valid else _NAN
     d_r[m] = value if valid else _NAN
     method = ip[I_METHOD]
-    if method == 0:
+    if method == TICK_MODULAR:
         action = _decide_modular(b, m, learning, block, u, fp, ip, weights, learner, out, work)
-    elif method == 1:  # RandomMethod: offsets_from_uniform of the method's second uniform
+    elif method == TICK_RANDOM:  # offsets_from_uniform of the method's second uniform
         action = min(np.int64(u[3] * 8.0), SENSORS - 1)
         for a in range(SENSORS):
             d_dist[m, a] = 1.0 / SENSORS
@@ -363,7 +376,7 @@ def _stage(
         previous[b, SENSORS + i] = votes[i]
     previous[b, _FULL] = full
     previous[b, _ACTION] = action
-    previous[b, _GREEDY] = 0 if method == 1 else 1
+    previous[b, _GREEDY] = 0 if method == TICK_RANDOM else 1
     previous[b, _N] = n
     stage[b] += 1
     stage_start[b] = tick
@@ -380,14 +393,14 @@ def _sense(b, tick, ranges, kinds, radius, ip, avoiding, avoid_end, clear_tick, 
     any_block = False
     for i in range(SENSORS):
         near = ranges[b, i] <= radius
-        block[i] = near and kinds[b, i] == 1
-        wall[i] = near and kinds[b, i] == 2
+        block[i] = near and kinds[b, i] == KIND_ROBOT
+        wall[i] = near and kinds[b, i] == KIND_WALL
         any_block |= block[i]
     busy = avoiding[b] and tick < avoid_end[b]
-    if ip[I_END_WHEN_CLEAR]:
+    if ip[I_AVOID_END] == END_CLEAR:
         busy = busy and any_block
     avoiding[b] = busy
-    in_collision = (any_block or busy) if ip[I_C_UNTIL_FREE] else any_block
+    in_collision = (any_block or busy) if ip[I_COLLISION_ENDS] == C_ENDS_FORAGING else any_block
     if clear_tick[b] < 0 and not in_collision:
         clear_tick[b] = tick
     return any_block and not busy
@@ -416,7 +429,7 @@ def _steer_control(b, tick, theta, carrying, u, wall, home, fp, ip, foraging, co
     w_max = fp[F_W_MAX]
     angular[b] = min(max(fp[F_GAIN] * error, -w_max), w_max)
     linear[b] = fp[F_CRUISE] if abs(error) <= fp[F_TURN_LIMIT] else 0.0
-    led[b] = 3 if avoiding[b] else (2 if carrying else 1)
+    led[b] = LED_AVOIDING if avoiding[b] else (LED_CARRYING if carrying else LED_SEARCHING)
 
 
 @njit(cache=True, inline="always")

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
-from . import actions, council, registry, rewards
+from . import actions, council, encodings, registry, rewards
 from .config import CouncilConfig, QLearningCTConfig, RLearningConfig, UCBConfig
 from .learners import CTUCB1, QLearningCT, RLearning
 from .learners.common import offsets_from_uniform
@@ -34,8 +34,6 @@ if TYPE_CHECKING:
 
 UNIFORMS = 4
 _SHIFTS = 3 * np.arange(SENSORS)  # 8 tie-break offsets of 3 bits each from one draw
-_OWN_DIRECTION = np.arange(SENSORS)[None, :]
-_AHEAD = np.zeros((1, SENSORS), dtype=_OWN_DIRECTION.dtype)  # vectorial action 0: keep going
 
 
 @dataclass(slots=True)
@@ -152,6 +150,17 @@ class Method:
     generator_arrays: ClassVar[tuple[str, ...]] = ()
     """Learner arrays that are a random generator's state: they move with learning off,
     and a policy-only load leaves them (each robot keeps its own generator)."""
+    tick_kernel: ClassVar[int | None] = None
+    """Its branch of the one-pass compiled tick (`swarm_rl.encodings.TICK_*`, run by
+    `swarm_rl.compiled.OnePassCore`); None: the compiled core runs around its numpy
+    stage path (`decide`, `learn`). Never inherited (`__init_subclass__`)."""
+
+    def __init_subclass__(cls, **kwargs: object) -> None:
+        super().__init_subclass__(**kwargs)
+        # a branch reproduces one class's decide and learn: a subclass (which may change
+        # them) runs its stages in numpy unless it declares a branch of its own
+        if "tick_kernel" not in cls.__dict__:
+            cls.tick_kernel = None
 
     @classmethod
     def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
@@ -170,6 +179,11 @@ class Method:
     def bind(self, seeds: np.ndarray, robot_ids: np.ndarray) -> None:
         """Called once by `RobotBatch` with each row's world seed and robot id (B,)."""
 
+    def compiled_tick(self) -> int | None:
+        """The one-pass kernel's branch for this method under its settings (`tick_kernel`
+        unless a setting has no compiled stage)."""
+        return self.tick_kernel
+
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         """The action for each robot of `stage`."""
         raise NotImplementedError
@@ -183,6 +197,7 @@ class RandomMethod(Method):
 
     name = "random"
     label = "Random"
+    tick_kernel = encodings.TICK_RANDOM
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         m = len(stage.rows)
@@ -198,6 +213,7 @@ class DynamicWindowMethod(Method):
     name = "dynamic_window"
     label = "Dynamic window"
     uses_surroundings = True
+    tick_kernel = encodings.TICK_DYNAMIC_WINDOW
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         m = len(stage.rows)
@@ -220,6 +236,7 @@ class ModularMethod(Method):
     sections: ClassVar[dict[str, type[Config]]] = {"ucb": UCBConfig, "council": CouncilConfig}
     variants: ClassVar[dict[str, dict]] = {"fixed": {"ucb.arithmetic": "fixed"}}
     generator_arrays: ClassVar[tuple[str, ...]] = ("pcg_state", "pcg_inc")
+    tick_kernel = encodings.TICK_MODULAR
 
     @classmethod
     def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
@@ -250,10 +267,12 @@ class ModularMethod(Method):
         self.learner = CTUCB1(
             robots, SENSORS, states, self.actions, ucb.rate, ucb.exploration, ucb.bonus_scale
         )
-        self.kernel = council.kernel(config.council.sigma, config.council.sigma_unit)
+        cc = config.council
+        self.kernel = council.kernel(cc.sigma, cc.sigma_unit)
         # a clear learner's fixed vote: its sensor's own direction, or the robot's heading
-        self.clear_votes = _OWN_DIRECTION if config.council.clear_vote == "sector" else _AHEAD
+        self.clear_votes = council.clear_votes(encodings.CLEAR_VOTE.code(cc.clear_vote))
         self.per_time = not rewards.is_rate(config.reward)
+        self.credit = encodings.CREDIT.code(cc.credit)
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
         return self.learner.arrays()
@@ -261,6 +280,9 @@ class ModularMethod(Method):
     def bind(self, seeds: np.ndarray, robot_ids: np.ndarray) -> None:
         if self.fixed is not None:
             self.learner.seed(seeds, robot_ids)  # each robot's own PCG32
+
+    def compiled_tick(self) -> int | None:
+        return self.tick_kernel if self.fixed is None else None  # fixed: numpy stages
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         if self.fixed is not None:
@@ -291,7 +313,7 @@ class ModularMethod(Method):
             return
         # the stage's reward goes to all 8 learners, no credit assignment
         # credit "executed": one arm, the action taken, for all 8 learners
-        executed = self.config.council.credit == "executed"
+        executed = self.credit == encodings.CREDIT_EXECUTED
         arms = done.action[:, None] if executed else done.votes
         sample = done.utility / done.duration if self.per_time else done.utility
         self.learner.update(done.rows, done.sensor_state, arms, sample)

@@ -14,8 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from .config import RewardConfig
+from .encodings import REWARD, REWARD_DELTA, REWARD_EI, REWARD_OMEGA
 
-REWARDS = ("delta", "omega", "ei")
+REWARDS = REWARD.names
 
 
 def delta(c: np.ndarray, p: np.ndarray, n: np.ndarray, alpha: float, beta: float) -> np.ndarray:
@@ -42,18 +43,19 @@ def ei(c: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 def reward(config: RewardConfig, c: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
     """The configured reward of stages (M,) from C, P (M,) s and n (M,)."""
-    if config.kind == "delta":
+    kind = REWARD.code(config.kind)
+    if kind == REWARD_DELTA:
         return delta(c, p, n, config.alpha, config.beta)
-    if config.kind == "omega":
+    if kind == REWARD_OMEGA:
         return omega(c, p)
     return ei(c, p)
 
 
 def utility(config: RewardConfig, value: np.ndarray) -> np.ndarray:
     """What the learners maximise, from `reward`'s value: -cost for ei, else the reward."""
-    return -value if config.kind == "ei" else value
+    return -value if REWARD.code(config.kind) == REWARD_EI else value
 
 
 def is_rate(config: RewardConfig) -> bool:
     """True when the reward is already per unit time (ei), so CT-UCB1 must not divide by tau."""
-    return config.kind == "ei"
+    return REWARD.code(config.kind) == REWARD_EI

@@ -33,6 +33,7 @@ from swarm_contracts import fmath
 from swarm_contracts.types import Command
 
 from . import compiled, persistence
+from . import encodings as enc
 from .config import RobotConfig
 from .methods import StageInput, make_method
 from .records import Decisions, StageCounters
@@ -134,8 +135,9 @@ class RobotBatch:
         fc = config.foraging
         self._dt = fc.control_period
         self._action_ticks = max(1, round(config.avoidance.action_time / self._dt))
-        self._end_when_clear = config.avoidance.end == "clear"
-        self._c_until_free = config.avoidance.collision_ends == "foraging"
+        self._end_when_clear = enc.AVOIDANCE_END.code(config.avoidance.end) == enc.END_CLEAR
+        ends = enc.COLLISION_ENDS.code(config.avoidance.collision_ends)
+        self._c_until_free = ends == enc.C_ENDS_FORAGING
         self._escape_ticks = max(1, round(fc.wall_escape_time / self._dt))
         self._turn_limit = np.radians(fc.turn_in_place_deg)
         self._radius = fc.collision_radius
@@ -143,7 +145,8 @@ class RobotBatch:
         self._wander_turn = np.radians(fc.wander_max_turn_deg)
         self._wall_spread = np.radians(fc.wall_spread_deg)
         self._w_max = fc.max_angular_speed
-        self._extended = self.method.per_sensor and config.method.state == "extended"
+        state = enc.STATE.code(config.method.state)
+        self._extended = self.method.per_sensor and state == enc.STATE_EXTENDED
         self._init_state()
         self.core_request = core
         """The ``core`` asked for (auto, compiled, python); `core` says which one runs."""

@@ -1,4 +1,4 @@
-"""``python -m swarm_rl.fixedpoint header [--out PATH]``: the C tables header."""
+"""``python -m swarm_rl.fixedpoint header [--out PATH] [--codes PATH]``: the C headers."""
 
 from __future__ import annotations
 
@@ -14,15 +14,19 @@ def _parser() -> argparse.ArgumentParser:
         "python -m swarm_harness.firmware trace).",
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    head = sub.add_parser("header", help="write the C tables header")
+    head = sub.add_parser("header", help="write the C tables and codes headers")
     head.add_argument("--out", default=str(header.DEFAULT_PATH), help="default: %(default)s")
+    head.add_argument(
+        "--codes", default=str(header.CODES_PATH), help="the codes header; default: %(default)s"
+    )
     return parser
 
 
 def main(args: list[str] | None = None) -> int:
     """Run the command line."""
     opts = _parser().parse_args(args)
-    print(f"wrote {header.write(opts.out)}")
+    for path in header.write(opts.out, opts.codes):
+        print(f"wrote {path}")
     return 0
 
 

@@ -14,6 +14,8 @@ import numpy as np
 
 from swarm_contracts import fmath
 
+from ..encodings import SIGMA_DEG, SIGMA_UNIT
+
 ONE = 1 << 16
 """1.0 in Q16.16."""
 LN_BITS = 8
@@ -48,7 +50,7 @@ def kernel_q(sigma: float, unit: str) -> np.ndarray:
         raise ValueError(f"council sigma_unit must be 'deg' or 'step', got {unit!r}")
     if not sigma > 0:
         raise ValueError(f"council sigma must be positive, got {sigma!r}")
-    x = np.arange(5, dtype=np.float64) * (45.0 if unit == "deg" else 1.0)
+    x = np.arange(5, dtype=np.float64) * (45.0 if SIGMA_UNIT.code(unit) == SIGMA_DEG else 1.0)
     return np.rint(ONE * fmath.exp(-((x / sigma) ** 2) / 2.0)).astype(np.int64)
 
 

@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..encodings import BONUS_RANGE, BONUS_SCALE, REWARD, REWARD_DELTA, REWARD_EI, REWARD_OMEGA
 from ..learners.common import argmax_rotated
 from . import pcg32
 from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_q
 from .arith import tdiv_positive as tdiv  # every divisor here is > 0
 
-BONUS_SCALES = ("range", "std")
-REWARDS = ("delta", "omega", "ei")
 _BIG = np.int64(1) << 62  # plus / minus infinity of the keys (values are int32)
 _DIRECTIONS = 8
 _STEPS = np.abs(np.arange(_DIRECTIONS)[:, None] - np.arange(_DIRECTIONS)[None, :])
@@ -42,22 +41,23 @@ def bonus_root(n: np.ndarray) -> np.ndarray:
 
 
 def reward_rate(
-    kind: str, c_ms: np.ndarray, p_ms: np.ndarray, n: np.ndarray, alpha_q: int, beta_q: int
+    kind: int, c_ms: np.ndarray, p_ms: np.ndarray, n: np.ndarray, alpha_q: int, beta_q: int
 ) -> np.ndarray:
-    """The stage's reward rate x (M,) Q16.16 int64 from C, P (ms) and n (Update step 2)."""
+    """The stage's reward rate x (M,) Q16.16 int64 from C, P (ms) and n (Update step 2) under
+    reward `kind` (its code, `encodings.REWARD`)."""
     c = np.asarray(c_ms, dtype=np.int64)
     p = np.asarray(p_ms, dtype=np.int64)
     tau = c + p
-    if kind == "delta":
+    if kind == REWARD_DELTA:
         n = np.asarray(n, dtype=np.int64)
         # beta p - alpha c - (n - 1)(alpha + beta) c, the same integer with fewer steps
         u = (beta_q * p - (alpha_q + (n - 1) * (alpha_q + beta_q)) * c) >> 16
         return tdiv(u << 16, tau)
-    if kind == "omega":
+    if kind == REWARD_OMEGA:
         return tdiv((p - c) << 16, tau)
-    if kind == "ei":
+    if kind == REWARD_EI:
         return -((c << 16) // tau)  # c >= 0, tau > 0: floor is truncation
-    raise ValueError(f"reward kind must be one of {REWARDS}, got {kind!r}")
+    raise ValueError(f"reward kind must be a code of {REWARD.names}, got {kind!r}")
 
 
 def council_rows(weights: np.ndarray) -> np.ndarray:
@@ -96,15 +96,14 @@ class FixedCTUCB1:
         exploration_q: int,
         bonus_scale: str = "range",
     ) -> None:
-        if bonus_scale not in BONUS_SCALES:
-            raise ValueError(f"bonus_scale must be one of {BONUS_SCALES}, got {bonus_scale!r}")
+        self._range = BONUS_SCALE.code(bonus_scale) == BONUS_RANGE  # ValueError if neither
         self.rate_q, self.exploration_q, self.bonus_scale = rate_q, exploration_q, bonus_scale
         shapes = self.table_shapes(robots, learners, states, arms, bonus_scale)
         self._arrays = {name: np.zeros(shape, dtype) for name, (shape, dtype) in shapes.items()}
         a = self._arrays
         self.values, self.counts, self.scale = a["values"], a["counts"], a["scale"]
         self.scale[:] = ONE
-        if bonus_scale == "range":
+        if self._range:
             a["rate_min"][:] = INT32_MAX
             a["rate_max"][:] = INT32_MIN
         self.pcg_state, self.pcg_inc = a["pcg_state"], a["pcg_inc"]
@@ -123,7 +122,7 @@ class FixedCTUCB1:
             "counts": (table, np.dtype(np.uint16)),
             "scale": ((robots,), np.dtype(np.int32)),
         }
-        if bonus_scale == "range":
+        if BONUS_SCALE.code(bonus_scale) == BONUS_RANGE:
             shapes["rate_min"] = ((robots,), np.dtype(np.int32))
             shapes["rate_max"] = ((robots,), np.dtype(np.int32))
         else:
@@ -200,7 +199,7 @@ class FixedCTUCB1:
     def _update_scale(self, rows: np.ndarray, x: np.ndarray) -> None:
         """The bonus scale of `rows` after sample x (M,) (Update step 4)."""
         a = self._arrays
-        if self.bonus_scale == "range":
+        if self._range:
             low = np.minimum(a["rate_min"][rows], x)
             high = np.maximum(a["rate_max"][rows], x)
             a["rate_min"][rows], a["rate_max"][rows] = low, high

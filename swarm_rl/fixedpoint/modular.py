@@ -14,7 +14,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .. import actions
+from .. import actions, encodings
+from ..council import clear_votes
+from ..encodings import CREDIT_EXECUTED
 from ..methods import Choice, StageInput, Transition
 from ..states import SENSORS, STATES_PER_SENSOR
 from .arith import kernel_q, quantise
@@ -24,8 +26,6 @@ if TYPE_CHECKING:
     from ..config import RobotConfig
 
 _SHIFTS = 3 * np.arange(SENSORS)
-_OWN_DIRECTION = np.arange(SENSORS)[None, :]
-_AHEAD = np.zeros((1, SENSORS), dtype=np.int64)
 
 
 def control_period_ms(period: float) -> int:
@@ -41,17 +41,18 @@ def control_period_ms(period: float) -> int:
 
 @dataclass(frozen=True)
 class Settings:
-    """The quantised configuration (`sl_config` in C; the trace's C record)."""
+    """The quantised configuration (`sl_config` in C; the trace's C record); the settings
+    given by name are their codes (`swarm_rl.encodings`)."""
 
     states: int
     rate_q: int
     exploration_q: int
     alpha_q: int
     beta_q: int
-    reward: str
-    bonus_scale: str
-    credit: str
-    clear_vote: str
+    reward: int
+    bonus_scale: int
+    credit: int
+    clear_vote: int
     weights: tuple[int, ...]
     """The council kernel W[0..4]."""
     dt_ms: int
@@ -66,24 +67,19 @@ class Settings:
             exploration_q=quantise(ucb.exploration),
             alpha_q=quantise(config.reward.alpha),
             beta_q=quantise(config.reward.beta),
-            reward=config.reward.kind,
-            bonus_scale=ucb.bonus_scale,
-            credit=cc.credit,
-            clear_vote=cc.clear_vote,
+            reward=encodings.REWARD.code(config.reward.kind),
+            bonus_scale=encodings.BONUS_SCALE.code(ucb.bonus_scale),
+            credit=encodings.CREDIT.code(cc.credit),
+            clear_vote=encodings.CLEAR_VOTE.code(cc.clear_vote),
             weights=tuple(int(w) for w in kernel_q(cc.sigma, cc.sigma_unit)),
             dt_ms=control_period_ms(config.foraging.control_period),
         )
 
     def record(self) -> str:
         """The trace's configuration line: ``C S rate_q ... W4``."""
-        enums = (
-            ("delta", "omega", "ei").index(self.reward),
-            ("range", "std").index(self.bonus_scale),
-            ("vote", "executed").index(self.credit),
-            ("sector", "heading").index(self.clear_vote),
-        )
         fields = (self.states, self.rate_q, self.exploration_q, self.alpha_q, self.beta_q)
-        return "C " + " ".join(map(str, (*fields, *enums, *self.weights)))
+        codes = (self.reward, self.bonus_scale, self.credit, self.clear_vote)
+        return "C " + " ".join(map(str, (*fields, *codes, *self.weights)))
 
 
 class FixedModular:
@@ -91,11 +87,12 @@ class FixedModular:
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
         self.settings = s = Settings.from_config(config)
+        bonus_scale = encodings.BONUS_SCALE.name(s.bonus_scale)
         self.learner = FixedCTUCB1(
-            robots, SENSORS, s.states, SENSORS, s.rate_q, s.exploration_q, s.bonus_scale
+            robots, SENSORS, s.states, SENSORS, s.rate_q, s.exploration_q, bonus_scale
         )
         self.council_rows = council_rows(s.weights)
-        self.clear_votes = _OWN_DIRECTION if s.clear_vote == "sector" else _AHEAD
+        self.clear_votes = clear_votes(s.clear_vote)
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         """Decision steps 1-4 for the robots of `stage`."""
@@ -122,5 +119,5 @@ class FixedModular:
         c_ms = done.c_ticks * s.dt_ms
         p_ms = done.p_ticks * s.dt_ms
         x = reward_rate(s.reward, c_ms, p_ms, done.n, s.alpha_q, s.beta_q)
-        arms = done.action[:, None] if s.credit == "executed" else done.votes
+        arms = done.action[:, None] if s.credit == CREDIT_EXECUTED else done.votes
         self.learner.update(done.rows, done.sensor_state, arms, x)

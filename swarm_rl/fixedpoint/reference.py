@@ -6,7 +6,9 @@ spec; the batched mode (`swarm_rl.fixedpoint.learner`) and the C library
 (`firmware/`, the same API: `Config` ~ sl_config, `Learner.decide` ~
 sl_decide, `Learner.learn` ~ sl_learn) must agree with it bit for bit.
 `replay` runs a trace file's inputs through it. Only the tables come from
-`arith` (they are checked against the committed C header).
+`arith` (they are checked against the committed C header), and the settings'
+codes from `swarm_rl.encodings` (as the C library's come from the header
+generated from it).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..encodings import BONUS_RANGE, CLEAR_SECTOR, CREDIT_VOTE, REWARD_DELTA, REWARD_OMEGA
 from .arith import INV_SQRT, LN, LN2_Q
 
 _LN = [int(v) for v in LN]
@@ -32,10 +35,10 @@ class Config:
     exploration_q: int
     alpha_q: int
     beta_q: int
-    reward: int  # 0 delta, 1 omega, 2 ei
-    bonus_scale: int  # 0 range, 1 std
-    credit: int  # 0 vote, 1 executed
-    clear_vote: int  # 0 sector, 1 heading
+    reward: int  # the codes of swarm_rl.encodings: REWARD_*
+    bonus_scale: int  # BONUS_*
+    credit: int  # CREDIT_*
+    clear_vote: int  # CLEAR_*
     w: tuple[int, int, int, int, int]
 
 
@@ -109,7 +112,7 @@ class Learner:
         votes = []
         for l in range(8):  # noqa: E741 (the spec's name)
             if not (block_mask >> l) & 1:
-                votes.append(l if self.cfg.clear_vote == 0 else 0)
+                votes.append(l if self.cfg.clear_vote == CLEAR_SECTOR else 0)
             else:
                 votes.append(self._vote(l, states[l], (r1 >> (3 * l)) & 7, learning))
         f = [sum(self.cfg.w[min(abs(v - i), 8 - abs(v - i))] for v in votes) for i in range(8)]
@@ -141,16 +144,16 @@ class Learner:
         """sl_learn: the remembered stage lasted C = c ms, P = p ms, with n robots."""
         cfg = self.cfg
         tau = c + p
-        if cfg.reward == 0:
+        if cfg.reward == REWARD_DELTA:
             u = (cfg.beta_q * p - cfg.alpha_q * c - (n - 1) * (cfg.alpha_q + cfg.beta_q) * c) >> 16
             x = tdiv(u << 16, tau)
-        elif cfg.reward == 1:
+        elif cfg.reward == REWARD_OMEGA:
             x = tdiv((p - c) << 16, tau)
         else:
             x = -((c << 16) // tau)
         states, votes, action = self.stage
         for l in range(8):  # noqa: E741
-            arm = votes[l] if cfg.credit == 0 else action
+            arm = votes[l] if cfg.credit == CREDIT_VOTE else action
             s = states[l]
             if self.count[l][s][arm] == 0:
                 self.value[l][s][arm] = x
@@ -161,7 +164,7 @@ class Learner:
         self._scale(x)
 
     def _scale(self, x: int) -> None:
-        if self.cfg.bonus_scale == 0:
+        if self.cfg.bonus_scale == BONUS_RANGE:
             self.x_min, self.x_max = min(self.x_min, x), max(self.x_max, x)
             spread = self.x_max - self.x_min
             self.scale_q = spread if spread > 0 else 65536

@@ -29,9 +29,8 @@ import numpy as np
 
 from swarm_contracts import fmath
 
+from ..encodings import BONUS_SCALE, BONUS_STD
 from .common import argmax_rotated
-
-BONUS_SCALES = ("range", "std")
 
 
 class CTUCB1:
@@ -47,8 +46,7 @@ class CTUCB1:
         exploration: float,
         bonus_scale: str = "range",
     ) -> None:
-        if bonus_scale not in BONUS_SCALES:
-            raise ValueError(f"bonus_scale must be one of {BONUS_SCALES}, got {bonus_scale!r}")
+        std = BONUS_SCALE.code(bonus_scale) == BONUS_STD  # ValueError if neither
         self.rate = rate
         self.exploration = exploration
         self.bonus_scale = bonus_scale
@@ -60,7 +58,7 @@ class CTUCB1:
         """Smallest reward rate seen by each robot (scales the bonus)."""
         self.rate_max = np.full(robots, -np.inf)
         """Largest reward rate seen by each robot."""
-        self.rate_stats = np.zeros((robots, 3)) if bonus_scale == "std" else None
+        self.rate_stats = np.zeros((robots, 3)) if std else None
         """bonus_scale std: per robot (samples, mean, sum of squared deviations) of the rates."""
         # flat views for cheap gathers (the tables are only ever changed in place)
         self._arms = arms
@@ -80,7 +78,7 @@ class CTUCB1:
             "rate_min": ((robots,), np.dtype(np.float64)),
             "rate_max": ((robots,), np.dtype(np.float64)),
         }
-        if bonus_scale == "std":
+        if BONUS_SCALE.code(bonus_scale) == BONUS_STD:
             shapes["rate_stats"] = ((robots, 3), np.dtype(np.float64))
         return shapes
 

@@ -77,6 +77,7 @@ def test_the_committed_header_is_a_fresh_generation():
     for name in ("SL_LN", "SL_INV_SQRT", "SL_W_DEG_SIGMA2", "SL_W_STEP_SIGMA2", "SL_LN2_Q 45426"):
         assert name in text
     assert "#include <stdint.h>" in text and "#ifndef SWARM_TABLES_H" in text
+    assert header.CODES_PATH.read_text() == header.generate_codes()
 
 
 @pytest.mark.parametrize("period", [0.1005, 0.00025])
