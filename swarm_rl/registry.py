@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from swarm_contracts.configio import Config
 
-    from .methods import Method
+    from .methods.base import Method
 
 __all__ = [
     "BUILTIN",
@@ -52,14 +52,15 @@ __all__ = [
 
 ENTRY_POINT_GROUP = "swarm_rl.methods"
 BUILTIN = (
-    "swarm_rl.methods:RandomMethod",
-    "swarm_rl.methods:DynamicWindowMethod",
-    "swarm_rl.methods:ModularMethod",
-    "swarm_rl.methods:RLearningMethod",
-    "swarm_rl.methods:QLearningCTMethod",
-    "swarm_rl.methods:RLearningAlgorithmicMethod",
+    "swarm_rl.methods.random:RandomMethod",
+    "swarm_rl.methods.dynamic_window:DynamicWindowMethod",
+    "swarm_rl.methods.modular:ModularMethod",
+    "swarm_rl.methods.r_learning:RLearningMethod",
+    "swarm_rl.methods.q_learning_ct:QLearningCTMethod",
+    "swarm_rl.methods.r_learning_algorithmic:RLearningAlgorithmicMethod",
 )
-"""The methods of this package, in the order tables and figures list them."""
+"""The methods of this package, one file each under ``swarm_rl/methods/``, in the order
+tables and figures list them."""
 ACTION_SPACES = ("vectorial", "algorithmic")
 CORE_SECTIONS = frozenset({"foraging", "avoidance", "method", "reward"})
 """Robot-configuration sections shared by every method (no method may claim them)."""
@@ -111,7 +112,7 @@ def _load() -> None:
 def _check(cls: type) -> None:
     from swarm_contracts.configio import Config
 
-    from .methods import Method
+    from .methods.base import Method
 
     where = getattr(cls, "__qualname__", repr(cls))
     if not (isinstance(cls, type) and issubclass(cls, Method)):

@@ -35,7 +35,7 @@ from swarm_contracts.types import Command
 from . import compiled, persistence
 from . import encodings as enc
 from .config import RobotConfig
-from .methods import StageInput, make_method
+from .methods.base import StageInput, make_method
 from .records import Decisions, StageCounters
 from .rng import RobotStreams
 from .stages import StageBook

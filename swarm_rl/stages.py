@@ -17,7 +17,7 @@ import numpy as np
 
 from . import rewards
 from .config import RewardConfig
-from .methods import Choice, Method, Transition
+from .methods.base import Choice, Method, Transition
 from .records import StageCounters
 from .states import SENSORS
 

@@ -1,6 +1,6 @@
 """The modular method's fixed-point mode (``ucb.arithmetic: fixed``): learners plus council.
 
-`swarm_rl.methods.ModularMethod` hands its decisions and updates to a
+`swarm_rl.methods.modular.ModularMethod` hands its decisions and updates to a
 `FixedModular` when the setting is ``fixed``. The float settings are
 quantised once here (`Settings`), the control period becomes whole
 milliseconds, and every decision draws r1 and r2 from the robot's PCG32
@@ -17,7 +17,7 @@ import numpy as np
 from .. import actions, encodings
 from ..council import clear_votes
 from ..encodings import CREDIT_EXECUTED
-from ..methods import Choice, StageInput, Transition
+from ..methods.base import Choice, StageInput, Transition
 from ..states import SENSORS, STATES_PER_SENSOR
 from .arith import kernel_q, quantise
 from .learner import FixedCTUCB1, council, council_rows, reward_rate

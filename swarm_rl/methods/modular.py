@@ -1,0 +1,118 @@
+"""The paper's method (Section 4.1): one CT-UCB1 learner per sensor, fused by the council.
+
+The float arithmetic is here; ``ucb.arithmetic: fixed`` hands decide and learn to
+`swarm_rl.fixedpoint.modular.FixedModular`.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, ClassVar
+
+import numpy as np
+
+from .. import actions, council, encodings, rewards
+from ..config import CouncilConfig, UCBConfig
+from ..learners import CTUCB1
+from ..states import SENSORS, STATES_PER_SENSOR
+from .base import Choice, Layout, Method, StageInput, Transition
+
+if TYPE_CHECKING:
+    from swarm_contracts.configio import Config
+
+    from ..config import RobotConfig
+
+_SHIFTS = 3 * np.arange(SENSORS)  # 8 tie-break offsets of 3 bits each from one draw
+
+
+class ModularMethod(Method):
+    """The paper's method: one CT-UCB1 learner per sensor, fused by the council."""
+
+    name = "modular"
+    label = "Modular"
+    learns = True
+    per_sensor = True
+    state_name = None
+    sections: ClassVar[dict[str, type[Config]]] = {"ucb": UCBConfig, "council": CouncilConfig}
+    variants: ClassVar[dict[str, dict]] = {"fixed": {"ucb.arithmetic": "fixed"}}
+    generator_arrays: ClassVar[tuple[str, ...]] = ("pcg_state", "pcg_inc")
+    tick_kernel = encodings.TICK_MODULAR
+
+    @classmethod
+    def layouts(cls, variant: str | None = None) -> dict[str, Layout]:
+        from ..fixedpoint.learner import FixedCTUCB1
+
+        table = FixedCTUCB1 if variant == "fixed" else CTUCB1
+        bonus = UCBConfig().bonus_scale
+        return {
+            state: Layout(
+                SENSORS * per,
+                table.table_shapes(1, SENSORS, per, cls.actions, bonus),
+                exact=variant == "fixed",
+            )
+            for state, per in STATES_PER_SENSOR.items()
+        }
+
+    def __init__(self, config: RobotConfig, robots: int) -> None:
+        super().__init__(config, robots)
+        states = STATES_PER_SENSOR[config.method.state]
+        ucb = config.ucb
+        self.fixed = None
+        if ucb.arithmetic == "fixed":
+            from ..fixedpoint.modular import FixedModular
+
+            self.fixed = FixedModular(config, robots)
+            self.learner = self.fixed.learner
+            return
+        self.learner = CTUCB1(
+            robots, SENSORS, states, self.actions, ucb.rate, ucb.exploration, ucb.bonus_scale
+        )
+        cc = config.council
+        self.kernel = council.kernel(cc.sigma, cc.sigma_unit)
+        # a clear learner's fixed vote: its sensor's own direction, or the robot's heading
+        self.clear_votes = council.clear_votes(encodings.CLEAR_VOTE.code(cc.clear_vote))
+        self.per_time = not rewards.is_rate(config.reward)
+        self.credit = encodings.CREDIT.code(cc.credit)
+
+    def learner_arrays(self) -> dict[str, np.ndarray]:
+        return self.learner.arrays()
+
+    def bind(self, seeds: np.ndarray, robot_ids: np.ndarray) -> None:
+        if self.fixed is not None:
+            self.learner.seed(seeds, robot_ids)  # each robot's own PCG32
+
+    def compiled_tick(self) -> int | None:
+        return self.tick_kernel if self.fixed is None else None  # fixed: numpy stages
+
+    def decide(self, stage: StageInput, learning: bool) -> Choice:
+        if self.fixed is not None:
+            return self.fixed.decide(stage, learning)
+        # 8 tie-break offsets in 0..7 from one draw: 3 bits each
+        bits = (stage.uniforms[:, 2] * 2**24).astype(np.int64)
+        offsets = (bits[:, None] >> _SHIFTS) & 7
+        # a clear sensor's learner recommends its own direction (paper Section 4.1);
+        # only the blocked sensors' learners are asked (the others' answers are unused)
+        votes = np.repeat(self.clear_votes, len(stage.rows), axis=0)
+        robot, sensor = stage.block.nonzero()
+        if robot.size:
+            votes[robot, sensor] = self.learner.choose(
+                stage.rows[robot],
+                stage.sensor_state[robot, sensor],
+                offsets[robot, sensor],
+                greedy=not learning,
+                learners=sensor,
+            )
+        dist = council.distribution(votes, self.kernel)
+        action = council.sample(dist, stage.uniforms[:, 3])
+        heading = actions.vectorial_heading(action)
+        return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)
+
+    def learn(self, done: Transition) -> None:
+        if self.fixed is not None:
+            self.fixed.learn(done)
+            return
+        # the stage's reward goes to all 8 learners, no credit assignment
+        # credit "executed": one arm, the action taken, for all 8 learners
+        executed = self.credit == encodings.CREDIT_EXECUTED
+        arms = done.action[:, None] if executed else done.votes
+        sample = done.utility / done.duration if self.per_time else done.utility
+        self.learner.update(done.rows, done.sensor_state, arms, sample)
