@@ -40,6 +40,7 @@ from numba import njit
 
 from sim_world.kernels import add_contact
 from swarm_contracts import fmath
+from swarm_contracts.types import SENSORS as SECTORS
 
 __all__ = ["BODY_HEIGHT", "CAMERA_HEIGHT", "LED_HEIGHT", "LED_RING", "T_TOP", "sense_argos"]
 
@@ -50,7 +51,6 @@ LED_HEIGHT = 0.085 / _FOOTBOT_RADIUS  # LED_RING_ELEVATION, in R
 LED_RING = (_FOOTBOT_RADIUS + 0.005) / _FOOTBOT_RADIUS  # LED_RING_RADIUS, in R
 T_TOP = (CAMERA_HEIGHT - BODY_HEIGHT) / (CAMERA_HEIGHT - LED_HEIGHT)
 """Fraction of the camera-to-LED segment above the top of any body."""
-SECTORS = 8
 _TWO_PI = 2.0 * math.pi
 _TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (swarm_contracts.fmath)
 _NEAREST_FIRST = np.array([0, 1, -1, 2, -2, 3, -3, 4])

@@ -28,6 +28,7 @@ from swarm_contracts.configio import (
     packaged_config,
     with_overrides,
 )
+from swarm_contracts.types import SENSORS
 
 __all__ = [
     "SECTORS",
@@ -47,8 +48,8 @@ __all__ = [
     "world_overrides",
 ]
 
-SECTORS = 8
-"""Number of range sensors (sectors) per robot; sensor i looks at i * 45 degrees."""
+SECTORS = SENSORS
+"""Number of range sensors (sectors) per robot (`swarm_contracts.types.SENSORS`)."""
 
 Positive = Annotated[float, Field(gt=0)]
 NonNegative = Annotated[float, Field(ge=0)]

@@ -22,6 +22,7 @@ from numba import njit, types
 from numba.extending import intrinsic
 
 from swarm_contracts import fmath
+from swarm_contracts.types import SENSORS as SECTORS
 
 __all__ = [
     "clamp_commands",
@@ -75,7 +76,6 @@ def sincos(x):
     return sin, cos
 
 
-SECTORS = 8
 _TWO_PI = 2.0 * math.pi
 _TAN_22_5 = math.sqrt(2.0) - 1.0  # tan 22.5 deg, from exact operations (swarm_contracts.fmath)
 _INF_BITS = np.int64(np.array(np.inf).view(np.int64).item())

@@ -42,10 +42,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim_world.argos_sensing import sense_argos
-from sim_world.config import SECTORS
 from sim_world.kernels import sense_batch, sincos
 from swarm_contracts import fmath
 from swarm_contracts.types import KIND_NONE, KIND_ROBOT, KIND_WALL
+from swarm_contracts.types import SENSORS as SECTORS
 
 __all__ = ["Contacts", "Sensed", "SensorModel", "wrap_angle"]
 

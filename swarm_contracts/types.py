@@ -19,11 +19,17 @@ __all__ = [
     "LED_CARRYING",
     "LED_OFF",
     "LED_SEARCHING",
+    "SENSORS",
     "Command",
     "Event",
     "Events",
     "Observation",
 ]
+
+SENSORS = 8
+"""Range sensors (sectors) per robot: sensor i looks at i * 45 deg counter-clockwise from
+the heading and covers +-22.5 deg. The robot's headings (its vectorial actions, a council
+vote) are these 8 directions too."""
 
 KIND_NONE = 0
 """`Observation.kinds`: nothing within range in this sector."""

@@ -20,10 +20,11 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_contracts import fmath
+from swarm_contracts.types import KIND_ROBOT, SENSORS
 
-from .states import KIND_ROBOT, SENSORS, STEP
+from .states import STEP
 
-VECTORIAL_ACTIONS = 8
+VECTORIAL_ACTIONS = SENSORS
 ALGORITHMS = ("repel", "dynamic_window", "aggression")
 REPEL, DYNAMIC_WINDOW, AGGRESSION = 0, 1, 2
 

@@ -15,10 +15,11 @@ from __future__ import annotations
 import numpy as np
 
 from swarm_contracts import fmath
+from swarm_contracts.types import SENSORS
 
 from .encodings import CLEAR_SECTOR, SIGMA_STEP, SIGMA_UNIT
 
-DIRECTIONS = 8
+DIRECTIONS = SENSORS  # a vote is a sensor's direction
 ANGLES_DEG = np.arange(DIRECTIONS) * 45.0
 _OWN_DIRECTION = np.arange(DIRECTIONS, dtype=np.int64)[None, :]
 _AHEAD = np.zeros((1, DIRECTIONS), dtype=np.int64)  # vectorial action 0: keep going

@@ -33,7 +33,14 @@ import numpy as np
 from numba import njit
 
 from swarm_contracts import fmath
-from swarm_contracts.types import KIND_ROBOT, KIND_WALL, LED_AVOIDING, LED_CARRYING, LED_SEARCHING
+from swarm_contracts.types import (
+    KIND_ROBOT,
+    KIND_WALL,
+    LED_AVOIDING,
+    LED_CARRYING,
+    LED_SEARCHING,
+    SENSORS,
+)
 
 from .encodings import (
     BONUS_STD,
@@ -51,7 +58,6 @@ from .encodings import (
 
 __all__ = ["atan2", "log", "modular_tick", "sense_tick", "steer_tick", "warm_up"]
 
-SENSORS = 8
 STEP = np.pi / 4.0  # swarm_rl.states.STEP
 _PI = np.pi
 _TWO_PI = 2.0 * np.pi

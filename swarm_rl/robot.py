@@ -30,7 +30,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from swarm_contracts import fmath
-from swarm_contracts.types import Command
+from swarm_contracts.types import (
+    KIND_ROBOT,
+    KIND_WALL,
+    LED_AVOIDING,
+    LED_CARRYING,
+    LED_SEARCHING,
+    SENSORS,
+    Command,
+)
 
 from . import compiled, persistence
 from . import encodings as enc
@@ -39,17 +47,10 @@ from .methods.base import StageInput, make_method
 from .records import Decisions, StageCounters
 from .rng import RobotStreams
 from .stages import StageBook
-from .states import (
-    KIND_ROBOT,
-    KIND_WALL,
-    SENSORS,
-    binary_states,
-    extended_states,
-    full_state,
-    robots_in_collision,
-)
+from .states import binary_states, extended_states, full_state, robots_in_collision
 
-LED_SEARCHING, LED_AVOIDING = 1, 3  # carrying: LED_SEARCHING + 1 = 2
+if LED_CARRYING != LED_SEARCHING + 1:  # _control adds `carrying` to LED_SEARCHING
+    raise RuntimeError("swarm_rl.robot assumes LED carrying = searching + 1")
 
 
 @dataclass(frozen=True)

@@ -15,11 +15,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_contracts.types import SENSORS
+
 from . import rewards
 from .config import RewardConfig
 from .methods.base import Choice, Method, Transition
 from .records import StageCounters
-from .states import SENSORS
 
 _STATE = slice(0, SENSORS)
 _VOTES = slice(SENSORS, 2 * SENSORS)

@@ -15,11 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-SENSORS = 8
+from swarm_contracts.types import SENSORS
+
 STEP = np.pi / 4.0
 """Angle between neighbouring sensors and between neighbouring headings, rad."""
-KIND_ROBOT = 1
-KIND_WALL = 2
 _BITS = (1 << np.arange(SENSORS)).astype(np.int64)
 _NEXT = (np.arange(SENSORS) + 1) % SENSORS  # the counter-clockwise neighbour of each sensor
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .states import KIND_ROBOT, KIND_WALL, SENSORS
+from swarm_contracts.types import KIND_ROBOT, KIND_WALL, SENSORS
 
 
 @dataclass

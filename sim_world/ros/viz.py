@@ -22,10 +22,12 @@ from typing import Any
 
 import yaml
 
+from sim_world.config import load_world_config
 from swarm_contracts.ros import names
 
 DEFAULT_ROBOTS = 16  # the launcher's default
-SIDE = 1.2247  # the arenas' side, m (config/world.yaml)
+SIDE = load_world_config().arena.side
+"""The default arena's side, m: config/world.yaml's, the one definition (all arenas share it)."""
 TRAIL = 100  # poses kept per robot trail (10 simulated s at 10 Hz)
 
 

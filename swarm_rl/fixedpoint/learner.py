@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_contracts.types import SENSORS
+
 from ..encodings import BONUS_RANGE, BONUS_SCALE, REWARD, REWARD_DELTA, REWARD_EI, REWARD_OMEGA
 from ..learners.common import argmax_rotated
 from . import pcg32
@@ -20,7 +22,7 @@ from .arith import COUNT_MAX, INT32_MAX, INT32_MIN, ONE, inv_sqrt_q, ln_q, sqrt_
 from .arith import tdiv_positive as tdiv  # every divisor here is > 0
 
 _BIG = np.int64(1) << 62  # plus / minus infinity of the keys (values are int32)
-_DIRECTIONS = 8
+_DIRECTIONS = SENSORS  # the votes' and actions' directions are the sensors'
 _STEPS = np.abs(np.arange(_DIRECTIONS)[:, None] - np.arange(_DIRECTIONS)[None, :])
 DISTANCE = np.minimum(_STEPS, _DIRECTIONS - _STEPS)
 """(8, 8) circular distance in 45-degree steps between a vote and a direction."""

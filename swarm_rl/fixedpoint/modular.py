@@ -14,11 +14,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from swarm_contracts.types import SENSORS
+
 from .. import actions, encodings
 from ..council import clear_votes
 from ..encodings import CREDIT_EXECUTED
 from ..methods.base import Choice, StageInput, Transition
-from ..states import SENSORS, STATES_PER_SENSOR
+from ..states import STATES_PER_SENSOR
 from .arith import kernel_q, quantise
 from .learner import FixedCTUCB1, council, council_rows, reward_rate
 

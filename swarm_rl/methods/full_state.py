@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..states import FULL_STATES, SENSORS
+from swarm_contracts.types import SENSORS
+
+from ..states import FULL_STATES
 from .base import Layout, Method, StageInput
 
 

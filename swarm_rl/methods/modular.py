@@ -10,10 +10,12 @@ from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
+from swarm_contracts.types import SENSORS
+
 from .. import actions, council, encodings, rewards
 from ..config import CouncilConfig, UCBConfig
 from ..learners import CTUCB1
-from ..states import SENSORS, STATES_PER_SENSOR
+from ..states import STATES_PER_SENSOR
 from .base import Choice, Layout, Method, StageInput, Transition
 
 if TYPE_CHECKING:
