@@ -34,9 +34,9 @@ def times(arena: str, robots: int, seeds: list[int], ticks: int) -> tuple[float,
     dropped: dict[int, int] = {}
     carry, search, walls = [], [], 0
     for _ in range(ticks):
-        hold = batch._hold_end.copy()  # a wall turn starts a hold; an avoidance action too
+        hold = batch.foraging.hold_end.copy()  # a wall turn starts a hold; an avoidance action too
         command = batch.act(obs)
-        turned = (batch._hold_end > hold) & ~batch._avoiding
+        turned = (batch.foraging.hold_end > hold) & ~batch.foraging.avoiding
         walls += int((turned & np.asarray(obs.carrying)).sum())
         obs, events = world.step(command)
         for event in events.records:

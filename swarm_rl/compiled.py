@@ -17,7 +17,7 @@ bit (`test/robot/test_robot_core_paths.py`, `bench/digest.py`).
   CT Q-learning, R-learning over algorithms, the modular method with
   ``ucb.arithmetic: fixed``, the methods registered from outside): sensing,
   stage bookkeeping and the home headings compiled, then the method's numpy
-  stage path (`RobotBatch._begin_stages`) for the rows whose
+  stage path (`RobotBatch.begin_stages`) for the rows whose
   stage begins, then steering and control compiled.
 
 The kernels work in place on the batch's own arrays (the stage book, the
@@ -95,30 +95,30 @@ class _Core:
         self.batch = batch
         self.method = batch.method
         """The method this core was built for (`RobotBatch` rebuilds it for another)."""
-        config = batch.config
+        config, s = batch.config, batch.settings
         fc = config.foraging
         fp = np.zeros(15)
-        fp[k.F_DT] = batch._dt
-        fp[k.F_WANDER_P] = batch._wander_p
-        fp[k.F_TWO_WANDER] = 2.0 * batch._wander_turn
-        fp[k.F_WANDER] = batch._wander_turn
-        fp[k.F_TWO_SPREAD] = 2.0 * batch._wall_spread
-        fp[k.F_SPREAD] = batch._wall_spread
-        fp[k.F_TURN_LIMIT] = batch._turn_limit
+        fp[k.F_DT] = s.dt
+        fp[k.F_WANDER_P] = s.wander_p
+        fp[k.F_TWO_WANDER] = 2.0 * s.wander_turn
+        fp[k.F_WANDER] = s.wander_turn
+        fp[k.F_TWO_SPREAD] = 2.0 * s.wall_spread
+        fp[k.F_SPREAD] = s.wall_spread
+        fp[k.F_TURN_LIMIT] = s.turn_limit
         fp[k.F_GAIN] = fc.heading_gain
-        fp[k.F_W_MAX] = batch._w_max
+        fp[k.F_W_MAX] = s.w_max
         fp[k.F_CRUISE] = fc.cruise_speed
         fp[k.F_ALPHA] = config.reward.alpha
         fp[k.F_BETA] = config.reward.beta
         ip = np.zeros(11, dtype=np.int64)
-        ip[k.I_ACTION_TICKS] = batch._action_ticks
-        ip[k.I_ESCAPE_TICKS] = batch._escape_ticks
+        ip[k.I_ACTION_TICKS] = s.action_ticks
+        ip[k.I_ESCAPE_TICKS] = s.escape_ticks
         ip[k.I_AVOID_END] = enc.AVOIDANCE_END.code(config.avoidance.end)
         ip[k.I_COLLISION_ENDS] = enc.COLLISION_ENDS.code(config.avoidance.collision_ends)
-        ip[k.I_STATE] = enc.STATE_EXTENDED if batch._extended else enc.STATE_BINARY
+        ip[k.I_STATE] = enc.STATE_EXTENDED if s.extended else enc.STATE_BINARY
         ip[k.I_REWARD] = enc.REWARD.code(config.reward.kind)
         self._fp, self._ip = fp, ip
-        self._radius = np.float32(batch._radius)  # the readings are compared at float32
+        self._radius = np.float32(s.radius)  # the readings are compared at float32
         self.geometry = batch.geometry
         """The geometry the kernels were given (None until a ROS controller hears its arena)."""
         self._centres = (
@@ -126,19 +126,13 @@ class _Core:
             if batch.geometry is None
             else np.ascontiguousarray(batch.geometry.base_centres, dtype=np.float64)
         )
-        self._foraging = (
-            batch._started,
-            batch._target,
-            batch._avoiding,
-            batch._avoid_end,
-            batch._hold_end,
-        )
+        self._foraging = batch.foraging.kernel_arrays()
         b = batch.size
         self._sensor_shapes, self._pose_shape, self._row_shape = ((b, 8),) * 4, (b, 3), (b,)
-        self._dt = batch._dt
+        self._dt = s.dt
 
     def _inputs(self, obs: object) -> tuple[int, tuple]:
-        """The tick and the kernel's observation arrays, checked as `RobotBatch._check` does
+        """The tick and the kernel's observation arrays, checked as `RobotBatch.check` does
         (which runs, and raises its error, when something is off)."""
         ranges = np.ascontiguousarray(obs.ranges, dtype=np.float32)
         kinds = np.ascontiguousarray(obs.kinds, dtype=np.uint8)
@@ -157,7 +151,7 @@ class _Core:
             or carrying.shape != self._row_shape
             or abs(time - expected) > 1e-6 * max(1.0, expected)
         ):
-            self.batch._check(obs)  # raises
+            self.batch.check(obs)  # raises
         return tick, (ranges, kinds, heading, pose, carrying)
 
 
@@ -175,7 +169,7 @@ class OnePassCore(_Core):
         ip = self._ip
         ip[k.I_METHOD] = method.compiled_tick()
         self._fp[k.F_CLEARANCE] = config.avoidance.dynamic_window_clearance
-        book = batch._book
+        book = batch.book
         learns = ip[k.I_METHOD] == enc.TICK_MODULAR  # the one branch with a learner
         if learns:
             learner = method.learner
@@ -244,7 +238,7 @@ class OnePassCore(_Core):
         rows = out[0]
         return Decisions(
             tick=tick,
-            time=tick * batch._dt,
+            time=tick * self._dt,
             method=self._method_name,
             action_space=batch.method.action_space,
             learning=batch.learning,
@@ -295,7 +289,7 @@ class TwoPassCore(_Core):
             self._ip,
             self._centres,
             self._foraging,
-            batch._book.clear_tick,
+            batch.book.clear_tick,
             masks,
             self._home,
         )
@@ -305,7 +299,7 @@ class TwoPassCore(_Core):
             # exactly what the numpy path hands the method (its kinds as given)
             theta = pose[:, 2]
             raw_kinds = np.asarray(obs.kinds)
-            batch._begin_stages(
+            batch.begin_stages(
                 rows, tick, obs, self._block, ranges, raw_kinds, carrying, theta, self._home, u
             )
         b = batch.size

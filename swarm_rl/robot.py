@@ -41,8 +41,8 @@ from swarm_contracts.types import (
 )
 
 from . import compiled, persistence
-from . import encodings as enc
 from .config import RobotConfig
+from .foraging import ForagingState, TickSettings
 from .methods.base import StageInput, make_method
 from .records import Decisions, StageCounters
 from .rng import RobotStreams
@@ -133,21 +133,8 @@ class RobotBatch:
         self.learning = bool(learning)
         self.decisions: Decisions | None = None
         """The stages that began during the last `act`, or None when none did."""
-        fc = config.foraging
-        self._dt = fc.control_period
-        self._action_ticks = max(1, round(config.avoidance.action_time / self._dt))
-        self._end_when_clear = enc.AVOIDANCE_END.code(config.avoidance.end) == enc.END_CLEAR
-        ends = enc.COLLISION_ENDS.code(config.avoidance.collision_ends)
-        self._c_until_free = ends == enc.C_ENDS_FORAGING
-        self._escape_ticks = max(1, round(fc.wall_escape_time / self._dt))
-        self._turn_limit = np.radians(fc.turn_in_place_deg)
-        self._radius = fc.collision_radius
-        self._wander_p = fc.wander_turn_probability
-        self._wander_turn = np.radians(fc.wander_max_turn_deg)
-        self._wall_spread = np.radians(fc.wall_spread_deg)
-        self._w_max = fc.max_angular_speed
-        state = enc.STATE.code(config.method.state)
-        self._extended = self.method.per_sensor and state == enc.STATE_EXTENDED
+        self.settings = TickSettings.from_config(config, self.method.per_sensor)
+        """The foraging and avoidance settings as the tick uses them."""
         self._init_state()
         self.core_request = core
         """The ``core`` asked for (auto, compiled, python); `core` says which one runs."""
@@ -180,30 +167,22 @@ class RobotBatch:
         return cls(config, geometry, rows_seed, rows_id, learning=learning, core=core)
 
     def _init_state(self) -> None:
-        b = self.size
-        self._book = StageBook(b, self._dt, self.config.reward)
-        foraging = {
-            "started": np.zeros(1, dtype=bool),
-            "target": np.zeros(b),
-            "avoiding": np.zeros(b, dtype=bool),
-            "avoid_end": np.zeros(b, dtype=np.int64),
-            "hold_end": np.full(b, -1, dtype=np.int64),
-        }
-        self._started, self._target = foraging["started"], foraging["target"]
-        self._avoiding, self._avoid_end = foraging["avoiding"], foraging["avoid_end"]
-        self._hold_end = foraging["hold_end"]
-        self.runtime: dict[str, np.ndarray] = {**foraging, **self._book.arrays}
+        self.book = StageBook(self.size, self.settings.dt, self.config.reward)
+        """Each robot's stages: the running one, the previous one, the counters."""
+        self.foraging = ForagingState.fresh(self.size)
+        """Each robot's foraging arrays (target heading, avoidance, holds)."""
+        self.runtime: dict[str, np.ndarray] = {**self.foraging.arrays(), **self.book.arrays}
         """Everything besides the learner that `save` keeps to resume a run exactly."""
 
     # ------------------------------------------------------------------ reporting
 
     def counters(self) -> StageCounters:
         """Per-robot stage statistics since the last `reset_counters` (copies)."""
-        return self._book.counters()
+        return self.book.counters()
 
     def reset_counters(self) -> None:
         """Start the counters afresh (e.g. when the evaluation phase begins)."""
-        self._book.reset_counters()
+        self.book.reset_counters()
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
         """The learner's tables by name, arrays (B, ...) (empty for non-learning methods)."""
@@ -223,7 +202,9 @@ class RobotBatch:
 
     # ------------------------------------------------------------------ the tick
 
-    def _check(self, obs: object) -> tuple:
+    def check(self, obs: object) -> tuple:
+        """(tick, ranges float32, kinds, pose, carrying) of `obs`, or a ValueError saying
+        what does not fit this batch (shapes, or a time off its control period)."""
         b = self.size
         # the robot reads its sensors at float32 precision, as the ROS messages carry
         # them: in-process and ROS runs then see bit-identical readings
@@ -246,13 +227,14 @@ class RobotBatch:
                 f"({b},)"
             )
         tick = int(obs.tick)
-        expected = tick * self._dt
+        dt = self.settings.dt
+        expected = tick * dt
         # the first row stands for all: a world's rows share one clock
         time = obs.time if isinstance(obs.time, float) else float(np.ravel(obs.time)[0])
         if abs(time - expected) > 1e-6 * max(1.0, expected):
             raise ValueError(
                 f"observation time {obs.time} s at tick {tick} does not match the robot's "
-                f"control period {self._dt} s (foraging.control_period must equal the world's dt)"
+                f"control period {dt} s (foraging.control_period must equal the world's dt)"
             )
         return tick, ranges, kinds, pose, carrying
 
@@ -266,29 +248,29 @@ class RobotBatch:
                 self._select_core()
             if self._compiled is not None:
                 return self._compiled.act(obs)
-        tick, ranges, kinds, pose, carrying = self._check(obs)
+        tick, ranges, kinds, pose, carrying = self.check(obs)
         u = self.streams.next()
         theta = pose[:, 2]
-        if not self._started[0]:
-            self._target[:] = theta
-            self._started[0] = True
-        near = ranges <= self._radius
+        f, s = self.foraging, self.settings
+        if not f.started[0]:
+            f.target[:] = theta
+            f.started[0] = True
+        near = ranges <= s.radius
         block = near & (kinds == KIND_ROBOT)
         any_block = np.logical_or.reduce(block, axis=1)
-        self._avoiding &= tick < self._avoid_end
-        if self._end_when_clear:
-            self._avoiding &= any_block  # the action ends once no sensor is blocked
+        avoiding = f.avoiding  # changed in place: the state's array, never rebound
+        avoiding &= tick < f.avoid_end
+        if s.end_when_clear:
+            avoiding &= any_block  # the action ends once no sensor is blocked
         # C ends at the first clear tick, or (collision_ends: foraging) once the robot
         # is clear and its action over
-        self._book.note_clear(
-            tick, any_block | self._avoiding if self._c_until_free else any_block
-        )
+        self.book.note_clear(tick, any_block | avoiding if s.c_until_free else any_block)
         home = self._home_heading(pose)
-        starts = any_block & ~self._avoiding
+        starts = any_block & ~avoiding
         self.decisions = None
         if np.logical_or.reduce(starts):
             rows = starts.nonzero()[0]
-            self._begin_stages(rows, tick, obs, block, ranges, kinds, carrying, theta, home, u)
+            self.begin_stages(rows, tick, obs, block, ranges, kinds, carrying, theta, home, u)
         self._steer(tick, near & (kinds == KIND_WALL), carrying, theta, home, u)
         return self._control(theta, carrying)
 
@@ -307,56 +289,59 @@ class RobotBatch:
 
         wall_near (B, 8): a wall within the collision radius per sensor.
         """
-        free = ~self._avoiding & (tick >= self._hold_end)
-        wander = free & (u[:, 0] < self._wander_p) & ~carrying
-        turn = u[:, 1] * (2.0 * self._wander_turn) - self._wander_turn
-        target = self._target + turn * wander
+        f, s = self.foraging, self.settings
+        free = ~f.avoiding & (tick >= f.hold_end)
+        wander = free & (u[:, 0] < s.wander_p) & ~carrying
+        turn = u[:, 1] * (2.0 * s.wander_turn) - s.wander_turn
+        target = f.target + turn * wander
         target = np.where(free & carrying, home, target)
         # only walls ahead (sensors 7, 0, 1) turn the robot back
         wall = free & (wall_near[:, 0] | wall_near[:, 1] | wall_near[:, 7])
         if np.logical_or.reduce(wall):
             # walls never start a stage: turn back into the arena at a random angle
-            back = theta + np.pi + u[:, 1] * (2.0 * self._wall_spread) - self._wall_spread
+            back = theta + np.pi + u[:, 1] * (2.0 * s.wall_spread) - s.wall_spread
             target = np.where(wall, back, target)
-            self._hold_end[wall] = tick + self._escape_ticks
-        self._target[:] = _wrap(target)
+            f.hold_end[wall] = tick + s.escape_ticks
+        f.target[:] = _wrap(target)
 
     def _control(self, theta: np.ndarray, carrying: np.ndarray) -> Command:
-        error = _wrap(self._target - theta)
-        fc = self.config.foraging
-        angular = np.minimum(np.maximum(fc.heading_gain * error, -self._w_max), self._w_max)
-        linear = (np.abs(error) <= self._turn_limit) * fc.cruise_speed
+        error = _wrap(self.foraging.target - theta)
+        fc, w_max = self.config.foraging, self.settings.w_max
+        angular = np.minimum(np.maximum(fc.heading_gain * error, -w_max), w_max)
+        linear = (np.abs(error) <= self.settings.turn_limit) * fc.cruise_speed
         led = carrying.view(np.uint8) + np.uint8(LED_SEARCHING)  # 1, or 2 when carrying
-        led[self._avoiding] = LED_AVOIDING
+        led[self.foraging.avoiding] = LED_AVOIDING
         return Command(linear=linear, angular=angular, led=led)
 
-    def _begin_stages(self, rows, tick, obs, block, ranges, kinds, carrying, theta, home, u):
-        """Close the running stage of `rows`, learn from it, and choose their actions."""
+    def begin_stages(self, rows, tick, obs, block, ranges, kinds, carrying, theta, home, u):
+        """Close the running stage of `rows`, learn from it, and choose their actions (the
+        numpy stage path, which the hybrid compiled core calls too)."""
         cfg = self.config
         bl = block[rows]
         heading_nb = np.asarray(obs.neighbour_heading)[rows].astype(np.float32).astype(float)
-        sensor_state = extended_states(bl, heading_nb) if self._extended else binary_states(bl)
+        extended = self.settings.extended
+        sensor_state = extended_states(bl, heading_nb) if extended else binary_states(bl)
         full = full_state(bl)
-        previous = self._book.close(rows, tick, full, self.method, self.learning)
+        previous = self.book.close(rows, tick, full, self.method, self.learning)
         stage_in = StageInput(rows, bl, sensor_state, full, u[rows, 2:6])
         if self.method.uses_surroundings:
             stage_in.ranges = ranges[rows]
             stage_in.kinds = kinds[rows]
             stage_in.neighbour_state = np.asarray(obs.neighbour_state)[rows]
             stage_in.carrying = carrying[rows]
-            course = np.where(carrying[rows], home[rows], self._target[rows]) - theta[rows]
+            course = np.where(carrying[rows], home[rows], self.foraging.target[rows]) - theta[rows]
             stage_in.course = _wrap(course)
         choice = self.method.decide(stage_in, self.learning)
         n = robots_in_collision(bl, heading_nb)
         self.decisions = Decisions(
             tick=tick,
-            time=tick * self._dt,
+            time=tick * self.settings.dt,
             method=cfg.method.name,
             action_space=self.method.action_space,
             learning=self.learning,
             rows=rows,
             robot_ids=self.robot_ids[rows],
-            stage=self._book.stage[rows],
+            stage=self.book.stage[rows],
             sensor_state=sensor_state,
             full_state=full,
             votes=choice.votes,
@@ -365,8 +350,9 @@ class RobotBatch:
             robots_in_collision=n,
             **previous,
         )
-        self._book.begin(rows, tick, sensor_state, full, choice, n)
-        self._avoiding[rows] = True
-        self._avoid_end[rows] = tick + self._action_ticks
-        self._hold_end[rows] = tick
-        self._target[rows] = _wrap(theta[rows] + choice.heading)
+        self.book.begin(rows, tick, sensor_state, full, choice, n)
+        f = self.foraging
+        f.avoiding[rows] = True
+        f.avoid_end[rows] = tick + self.settings.action_ticks
+        f.hold_end[rows] = tick
+        f.target[rows] = _wrap(theta[rows] + choice.heading)

@@ -31,7 +31,7 @@ def test_carrying_robot_heads_for_the_nearest_base():
         obs.carrying[:] = True
         cmd = r.act(obs)
         bearing = np.arctan2(base[1] - pose[1], base[0] - pose[0])
-        assert r._target[0] == pytest.approx(bearing)
+        assert r.foraging.target[0] == pytest.approx(bearing)
         assert np.sign(cmd.angular[0]) == np.sign(bearing)
         assert cmd.led[0] == 2
 
@@ -53,10 +53,10 @@ def test_wander_is_a_random_walk_at_cruise_speed():
     r = robot()
     turns, headings = 0, []
     for tick in range(2000):
-        before = r._target[0]
+        before = r.foraging.target[0]
         cmd = r.act(clear_observation(1, tick, pose=np.array([[0.6, 0.6, before]])))
-        turns += r._target[0] != before
-        headings.append(r._target[0])
+        turns += r.foraging.target[0] != before
+        headings.append(r.foraging.target[0])
         assert cmd.led[0] == 1
     # one new heading per tick with probability 0.1, within +-90 degrees
     assert 150 < turns < 250
@@ -73,10 +73,10 @@ def test_wall_ahead_turns_the_robot_back_at_a_random_angle():
         cmd = r.act(obs)
         assert r.decisions is None  # walls never start a stage
         assert cmd.linear[0] == 0.0  # turns in place first
-        backs.append(r._target[0])
+        backs.append(r.foraging.target[0])
         # the escape heading is held while the wall is still sensed
         r.act(sense(clear_observation(1, 1, pose=np.array([[0.6, 0.6, 0.5]])), 0, 0, 0.03, 2))
-        assert r._target[0] == backs[-1]
+        assert r.foraging.target[0] == backs[-1]
     away = np.abs(np.angle(np.exp(1j * (np.array(backs) - np.pi))))
     assert away.max() <= np.radians(60) + 1e-9
     assert np.ptp(away) > np.radians(20)
@@ -86,7 +86,7 @@ def test_wall_behind_is_ignored():
     r = robot()
     obs = sense(clear_observation(1, 0, pose=np.array([[0.6, 0.6, 0.0]])), 0, 4, 0.01, 2)
     r.act(obs)
-    assert r._hold_end[0] < 0
+    assert r.foraging.hold_end[0] < 0
 
 
 def test_avoiding_robot_shows_it_and_follows_its_action():
@@ -94,7 +94,7 @@ def test_avoiding_robot_shows_it_and_follows_its_action():
     obs = sense(clear_observation(1, 0, pose=np.array([[0.6, 0.6, 0.0]])), 0, 0, 0.02)
     cmd = r.act(obs)
     # dynamic window: sector 0 is blocked, sector 1 (45 deg) is the closest free one
-    assert r.decisions.action[0] == 1 and r._target[0] == pytest.approx(np.pi / 4)
+    assert r.decisions.action[0] == 1 and r.foraging.target[0] == pytest.approx(np.pi / 4)
     assert cmd.led[0] == 3
     for tick in range(1, 15):
         assert r.act(clear_observation(1, tick, pose=np.array([[0.6, 0.6, 0.0]]))).led[0] == 3
