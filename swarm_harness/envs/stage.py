@@ -47,6 +47,7 @@ from sim_world import WorldConfig, load_world_config
 from swarm_harness.envs.tick import _check
 from swarm_rl import actions as action_spaces
 from swarm_rl.config import RobotConfig, load_robot_config
+from swarm_rl.encodings import REWARD
 from swarm_rl.methods import Choice, Method, StageInput, Transition
 
 __all__ = ["ForagingStageEnv"]
@@ -99,8 +100,7 @@ class ForagingStageEnv(ParallelEnv):
         from swarm_contracts.configio import with_overrides
 
         _check(robots, max_cycles)
-        if reward not in ("delta", "omega", "ei"):
-            raise ValueError(f"reward must be 'delta', 'omega' or 'ei', got {reward!r}")
+        REWARD.code(reward)  # a ValueError naming the rewards when it is none of them
         self.world_config = world_config or load_world_config(arena=arena)
         base = robot_config or load_robot_config()
         # a vectorial method without a learner fills the settings; its decisions are replaced

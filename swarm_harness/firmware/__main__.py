@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from swarm_rl import encodings as enc
+
 from . import trace
 
 
@@ -21,11 +23,11 @@ def _parser() -> argparse.ArgumentParser:
     tr.add_argument("--ticks", type=int, default=3000, help="control ticks (%(default)s)")
     tr.add_argument("--learning-ticks", type=int, default=None, help="default: 80%% of ticks")
     tr.add_argument("--arena", default="arena1", help="(%(default)s)")
-    tr.add_argument("--clear-vote", choices=("sector", "heading"), default="sector")
-    tr.add_argument("--sigma-unit", choices=("deg", "step"), default="deg")
-    tr.add_argument("--bonus-scale", choices=("std", "range"), default="std")
-    tr.add_argument("--reward", choices=("delta", "omega", "ei"), default="delta")
-    tr.add_argument("--credit", choices=("vote", "executed"), default="vote")
+    tr.add_argument("--clear-vote", choices=enc.CLEAR_VOTE.names, default="sector")
+    tr.add_argument("--sigma-unit", choices=enc.SIGMA_UNIT.names, default="deg")
+    tr.add_argument("--bonus-scale", choices=enc.BONUS_SCALE.names, default="std")
+    tr.add_argument("--reward", choices=enc.REWARD.names, default="delta")
+    tr.add_argument("--credit", choices=enc.CREDIT.names, default="vote")
     tr.add_argument("--quiet", action="store_true", help="no progress bar")
     return parser
 
