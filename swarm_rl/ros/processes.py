@@ -56,7 +56,15 @@ def rerun_isolated(argv: list[str]) -> int:
 
     for signum in STOP_SIGNALS:
         signal.signal(signum, forward)
-    return child.wait()
+    code = child.wait()
+    if code < 0:  # killed by a signal (e.g. SIGKILL): its nodes followed it (lifeline)
+        print(
+            f"[swarm] the launcher in the namespace was killed by {signal.strsignal(-code)}; "
+            "its nodes stop with it (the bag may need `python -m swarm_harness.bag recover`)",
+            flush=True,
+        )
+        return 128 - code
+    return code
 
 
 def child_environment() -> dict[str, str]:

@@ -116,6 +116,26 @@ def test_a_launcher_killed_with_sigkill_leaves_no_orphans(
     assert (out / "bag" / "metadata.yaml").is_file(), "the recorder did not close its bag"
 
 
+def test_the_outer_launcher_says_when_the_inner_one_is_killed(
+    tmp_path: Path, cleanup: dict[int, str]
+) -> None:
+    # issue 25: the outer launcher exited 247 without a word
+    _skip_unless_namespaces(True)
+    launcher = _launch(tmp_path / "run", namespaced=True)
+    started = descendants(launcher.pid)
+    cleanup.update(started)
+    command = {pid: Path(f"/proc/{pid}/cmdline").read_bytes().split(b"\0") for pid in started}
+    (inner,) = [
+        pid for pid, argv in command.items() if argv[1:3] == [b"-m", b"launch_scripts.swarm"]
+    ]
+    os.kill(inner, signal.SIGKILL)
+    output = launcher.communicate(timeout=60)[0]
+    assert launcher.returncode == 128 + signal.SIGKILL, output
+    lines = [line for line in output.splitlines() if "was killed by" in line]
+    assert len(lines) == 1 and "Killed" in lines[0] and "bag recover" in lines[0], output
+    _wait_for(lambda: not alive(started), 30, f"the orphans {alive(started)} to stop")
+
+
 def test_a_second_signal_kills_what_does_not_stop(tmp_path: Path, cleanup: dict[int, str]) -> None:
     out = tmp_path / "run"
     launcher = _launch(out, namespaced=False)
