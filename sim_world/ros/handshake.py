@@ -59,6 +59,7 @@ class ArenaHandshake:
         self.alive = 0  # recorders' writers alive, from the liveliness events
         self.recheck_at: float | None = None
         self.problems: list[str] = []  # refusals heard before tick 0
+        self.refusals = 0  # refused announcements of new senders heard after tick 0
         node.create_subscription(Announce, topics.ANNOUNCE, self._on_controller,
                                  topics.ANNOUNCE_READER)  # fmt: skip
         node.create_subscription(
@@ -94,7 +95,10 @@ class ArenaHandshake:
             if not self.started:
                 self.problems.append(problem)
             elif not known:
-                log.error("%s: refused, its commands are dropped", problem)
+                self.refusals += 1
+                if self.refusals == 10 ** (len(str(self.refusals)) - 1):  # 1st, 10th, 100th...
+                    log.error("%s: refused, its commands are dropped (%d refused so far)",
+                              problem, self.refusals)  # fmt: skip
             return
         if msg.leaving and msg.run == self.run and role == Announce.ROLE_RECORDER:
             log.warning("recorder %s withdrew itself (its bag is closed): the run goes on "

@@ -23,6 +23,8 @@ from swarm_contracts.ros.protocol import PROTOCOL
 
 REFUSED = "refused_sender"
 """The fault count of commands from a sender whose announcement was refused."""
+REFUSED_KEPT = 1024
+"""Refused senders remembered (beyond them a forger's commands count as unannounced)."""
 UNANNOUNCED = "unannounced_sender"
 """The fault count of commands from a sender never announced for that robot in this run."""
 
@@ -72,7 +74,8 @@ class Roster:
         """
         problem = self._problem(msg, role)
         if problem:
-            self.refused.setdefault(msg.sender, problem)
+            if len(self.refused) < REFUSED_KEPT:  # forged senders must not grow it forever
+                self.refused.setdefault(msg.sender, problem)
             return problem, None
         if msg.run != self.run:
             return "", None

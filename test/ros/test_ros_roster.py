@@ -73,3 +73,21 @@ def test_only_a_controller_announced_for_the_robot_may_drive_it() -> None:
     assert roster.standing(0, 9) == REFUSED
     roster.offer(_controller(0, 6, run=0), Announce.ROLE_CONTROLLER)  # not yet of this run
     assert roster.standing(0, 6) == UNANNOUNCED
+
+
+def test_forged_announcements_are_logged_throttled_and_remembered_bounded(caplog) -> None:
+    # issue 25: every forged announcement of a new sender was logged
+    from sim_world.ros import roster as roster_module
+    from sim_world.ros.handshake import ArenaHandshake
+
+    h = object.__new__(ArenaHandshake)
+    h.problems, h.started, h.run, h.refusals = [], True, RUN, 0
+    h.roster = Roster(robots=1, run=RUN)
+    with caplog.at_level("ERROR", logger="arena"):
+        for sender in range(1, 2001):
+            h._take(_controller(0, sender, protocol=9), Announce.ROLE_CONTROLLER)
+    refused = [r for r in caplog.records if "refused" in r.getMessage()]
+    assert [r.getMessage().split("(")[-1] for r in refused] == [
+        "1 refused so far)", "10 refused so far)", "100 refused so far)", "1000 refused so far)"
+    ]  # fmt: skip
+    assert len(h.roster.refused) == roster_module.REFUSED_KEPT
