@@ -117,9 +117,13 @@ class ArenaHandshake:
         return self.roster.standing(robot, sender)
 
     # ---- start-up --------------------------------------------------------------
-    def unmatched(self) -> list[int]:
-        """Announced robots whose observation reader or (typed) command writer is not matched."""
-        node, want = self.node, 1 + self.required
+    def unmatched(self, readers: int | None = None) -> list[int]:
+        """Announced robots whose observation readers or (typed) command writer are not matched.
+
+        `readers`: the observation readers each robot needs (default: its
+        controller and every recorder the arena waits for).
+        """
+        node, want = self.node, 1 + self.required if readers is None else readers
         return [
             i
             for i in range(node.robots)
@@ -172,6 +176,10 @@ class ArenaHandshake:
 
     def _timeout_error(self, missing: list[int], unmatched: list[int], timeout: float) -> str:
         after = f"after {timeout:g} s without progress (arena.startup_timeout)"
+        heard = len(self.roster.recorders)
+        if unmatched and heard < self.required:
+            # a robot whose only unmatched reader is the recorder's lacks the recorder
+            unmatched = [i for i in unmatched if i in self.unmatched(readers=1)]
         if missing or unmatched:
             why = []
             if missing:
@@ -182,7 +190,6 @@ class ArenaHandshake:
             return f"no controller matched for robots {ranges(missing + unmatched)} {after}: " + (
                 "; ".join(why)
             )
-        heard = len(self.roster.recorders)
         if heard < self.required:
             return (f"no recorder announced itself on {topics.RECORDER_ANNOUNCE} {after} "
                     f"(arena.recorders: {self.required}, heard {heard})")  # fmt: skip

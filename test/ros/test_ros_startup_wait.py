@@ -81,3 +81,22 @@ def test_nothing_arriving_at_all_is_named_after_the_timeout(
     with pytest.raises(StartupError, match=r"robots 0, 1: none announced itself"):
         h.wait(clock, StopFlag(), timeout=4.0)
     assert 4.0 <= clock.now <= 4.5
+
+
+def test_a_missing_recorder_is_named_not_taken_for_unmatched_controllers(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # issue 25: with arena.recorders 1 and no recorder, every robot's observation had
+    # one reader of two, and the arena named the controllers "not matched"
+    clock = _Clock()
+    monkeypatch.setattr(handshake.time, "monotonic", clock.monotonic)
+    h = _handshake(clock, [0.0, 0.0])
+    h.required, h.roster.recorders = 1, {}
+    h.roster.controllers = {0: {5: object()}, 1: {6: object()}}
+    h.node.obs_pubs = [SimpleNamespace(get_subscription_count=lambda: 1)] * 2
+    h.node.command_subs = [SimpleNamespace(get_publisher_count=lambda: 1)] * 2
+    h.unmatched = ArenaHandshake.unmatched.__get__(h)
+    with pytest.raises(StartupError) as error:
+        h.wait(clock, StopFlag(), timeout=4.0)
+    assert str(error.value).startswith("no recorder announced itself on /swarm/recorder")
+    assert "controller" not in str(error.value)
