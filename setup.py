@@ -13,12 +13,17 @@ package.xml in share/<pkg>/, and its executables in lib/<pkg>/ (shipped as
 data files, because pip ignores setup.cfg's install_scripts).
 """
 
+import sys
 from pathlib import Path
 
 from setuptools import find_packages, setup
+from setuptools.command.install import install
 
 ROS_PACKAGES = ("sim_world", "swarm_rl")
 HERE = Path(__file__).parent
+MANIFESTS = {"swarm_rl": "package.xml", "sim_world": "resource/manifests/sim_world/package.xml"}
+"""Each ROS package's own manifest, installed as share/<pkg>/package.xml."""
+SHEBANG = b"#!/usr/bin/env python3\n"
 
 
 def _files(pattern: str) -> list[str]:
@@ -30,7 +35,7 @@ def _data_files() -> list[tuple[str, list[str]]]:
         ("share/ament_index/resource_index/packages", [f"resource/{p}" for p in ROS_PACKAGES])
     ]
     for pkg in ROS_PACKAGES:
-        files.append((f"share/{pkg}", ["package.xml"]))
+        files.append((f"share/{pkg}", [MANIFESTS[pkg]]))
         files.append((f"lib/{pkg}", _files(f"resource/lib/{pkg}/*")))
     files.append(("share/swarm_rl/config", _files("config/*.yaml")))
     files.append(("share/swarm_rl/launch", _files("launch_scripts/*.launch.py")))
@@ -38,8 +43,27 @@ def _data_files() -> list[tuple[str, list[str]]]:
     return [(dest, srcs) for dest, srcs in files if srcs]
 
 
+class InstallWithInterpreter(install):
+    """Also points the installed executables' ``#!`` line at the installing interpreter.
+
+    They are data files (pip ignores install_scripts), so nothing else rewrites
+    ``#!/usr/bin/env python3``, which picks whatever python3 is first on PATH:
+    outside an activated venv, the system's, which has no rclpy (issue 24). pip
+    rewrites its own console scripts the same way.
+    """
+
+    def run(self) -> None:
+        super().run()
+        for pkg in ROS_PACKAGES:
+            for path in Path(self.install_data, "lib", pkg).glob("*"):
+                text = path.read_bytes()
+                if text.startswith(SHEBANG):
+                    path.write_bytes(f"#!{sys.executable}\n".encode() + text[len(SHEBANG) :])
+
+
 setup(
     name="swarm_rl",
+    cmdclass={"install": InstallWithInterpreter},
     version="0.1.0",
     description="Modular reinforcement learning for cooperative robot swarms (ROS 2)",
     license="Apache-2.0",

@@ -142,6 +142,17 @@ else
     rm -rf "$root/build/lib" "$root/build/bdist."* "$root"/*.egg-info
     echo "$proj_hash" > "$stamps/project"
 fi
+# ros2cli and ament_index_python find the venv's packages through AMENT_PREFIX_PATH,
+# which the wheels' activation does not set (issue 24): the activate script sets it.
+if ! grep -q "swarm_rl: AMENT_PREFIX_PATH" "$venv/bin/activate"; then
+    cat >> "$venv/bin/activate" <<'ACTIVATE'
+# swarm_rl: AMENT_PREFIX_PATH names this venv, so ros2cli and ament_index find its packages
+case ":${AMENT_PREFIX_PATH:-}:" in
+    *":$VIRTUAL_ENV:"*) ;;
+    *) export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}" ;;
+esac
+ACTIVATE
+fi
 # ---- 5. the compiled robot core's caches -------------------------------------
 # numba keys a cache on its source file's path and time stamp: the installed copy
 # (new after every install) and this checkout each have their own.

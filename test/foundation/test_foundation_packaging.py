@@ -5,6 +5,7 @@ from __future__ import annotations
 import ast
 import os
 import stat
+import subprocess
 import sys
 from pathlib import Path
 
@@ -46,7 +47,36 @@ def test_every_shipped_executable_resolves_like_ros2_run(package: str) -> None:
         path = installed / name
         assert path.is_file(), f"{package}/{name} is not installed at {path}"
         assert path.stat().st_mode & stat.S_IXUSR, f"{path} is not executable"
-        assert path.read_text() == (ROOT / "resource" / "lib" / package / name).read_text()
+        first, rest = path.read_text().split("\n", 1)
+        source = (ROOT / "resource" / "lib" / package / name).read_text()
+        assert rest == source.split("\n", 1)[1]
+        # the installing interpreter, whether or not its venv is active (issue 24)
+        assert first == f"#!{sys.executable}", first
+
+
+@pytest.mark.parametrize("package", ROS_PACKAGES)
+def test_each_ros_package_installs_its_own_manifest(package: str) -> None:
+    # issue 24: `ros2 pkg xml sim_world --tag name` printed swarm_rl
+    from ament_index_python.packages import get_package_share_directory
+
+    installed = parse_package(Path(get_package_share_directory(package)) / "package.xml")
+    assert installed.name == package
+    assert installed.version == parse_package(ROOT / "package.xml").version
+
+
+def test_the_activated_venv_finds_the_packages_without_extra_variables() -> None:
+    # issue 24: ros2cli failed in the activated venv (AMENT_PREFIX_PATH unset)
+    venv = Path(sys.prefix)
+    if not (venv / "bin" / "activate").is_file():
+        pytest.fail(f"{venv} has no bin/activate: tools/setup.sh makes the venv")
+    script = (
+        f"source {venv}/bin/activate && python -c 'from ament_index_python.packages import "
+        'get_package_prefix as g; print(g("sim_world"), g("swarm_msgs"))\''
+    )
+    env = {k: v for k, v in os.environ.items() if k not in ("AMENT_PREFIX_PATH", "VIRTUAL_ENV")}
+    done = subprocess.run(["bash", "-c", script], env=env, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == [str(venv), str(venv)]
 
 
 def test_package_xml_is_valid_format_3() -> None:
