@@ -13,9 +13,13 @@ bit (`test/robot/test_robot_core_paths.py`, `bench/digest.py`).
   omega and ei, avoidance.end and collision_ends, learning on and off), and
   the random and dynamic-window methods: the whole tick, stages included, in
   one pass over the rows.
+- `FixedPassCore` (``batch.core == "compiled"``): the same for the modular
+  method with ``ucb.arithmetic: fixed`` under the same readings
+  (`swarm_rl.fixedpoint.kernels.fixed_tick`: the integer learner, council and
+  PCG32 draws of docs/model.md, "The fixed-point modular learner").
 - `TwoPassCore` (``batch.core == "hybrid"``): the other methods (R-learning,
-  CT Q-learning, R-learning over algorithms, the modular method with
-  ``ucb.arithmetic: fixed``, the methods registered from outside): sensing,
+  CT Q-learning, R-learning over algorithms, the methods registered from
+  outside): sensing,
   stage bookkeeping and the home headings compiled, then the method's numpy
   stage path (`RobotBatch._begin_stages`) for the rows whose
   stage begins, then steering and control compiled.
@@ -45,12 +49,9 @@ CORES = ("auto", "compiled", "python")
 
 
 def one_pass(batch: RobotBatch) -> bool:
-    """Whether `batch`'s method has a whole-tick kernel (modular with float arithmetic,
+    """Whether `batch`'s method has a whole-tick kernel (modular, float or fixed arithmetic,
     random, dynamic window)."""
-    method = batch.method
-    if type(method) is ModularMethod:
-        return method.fixed is None
-    return type(method) in (RandomMethod, DynamicWindowMethod)
+    return type(batch.method) in (ModularMethod, RandomMethod, DynamicWindowMethod)
 
 
 def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
@@ -65,14 +66,18 @@ def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
         if core == "compiled":
             raise ValueError(f"core 'compiled' needs numba ({error})") from error
         return None
-    return OnePassCore(batch) if one_pass(batch) else TwoPassCore(batch)
+    if not one_pass(batch):
+        return TwoPassCore(batch)
+    fixed = getattr(batch.method, "fixed", None) is not None  # ucb.arithmetic: fixed
+    return FixedPassCore(batch) if fixed else OnePassCore(batch)
 
 
-def warm_up(core: str) -> None:
+def warm_up(core: str, *, fixed: bool = False) -> None:
     """Load the kernels now (from numba's cache, or compile them) unless ``core`` is python.
 
     For a process that must answer its first tick at once: a ROS controller
     calls it before it announces itself (about 1.5 s of CPU with the cache).
+    `fixed`: the fixed-point modular method's kernel too.
     """
     if core not in CORES:
         raise ValueError(f"core must be one of {CORES}, got {core!r}")
@@ -85,6 +90,10 @@ def warm_up(core: str) -> None:
             raise ValueError(f"core 'compiled' needs numba ({error})") from error
         return
     kernels.warm_up()
+    if fixed:
+        from .fixedpoint import kernels as fixed_kernels
+
+        fixed_kernels.warm_up()
 
 
 class _Core:
@@ -263,6 +272,45 @@ class OnePassCore(_Core):
             previous_collision_time=out[9],
             previous_productive_time=out[10],
             previous_reward=out[11],
+        )
+
+
+class FixedPassCore(OnePassCore):
+    """The whole tick of the fixed-point modular method in one kernel
+    (`fixedpoint.kernels.fixed_tick`); `act` and the decisions are `OnePassCore`'s."""
+
+    def __init__(self, batch: RobotBatch) -> None:
+        from . import kernels as k
+        from .fixedpoint import kernels as fk
+
+        _Core.__init__(self, batch)
+        fixed = batch.method.fixed
+        arrays = fixed.learner.arrays()
+        unused = {  # the other bonus scale's statistics: of the right types, never read
+            "rate_min": np.zeros(1, np.int32),
+            "rate_max": np.zeros(1, np.int32),
+            "stat_n": np.zeros(1, np.uint32),
+            "stat_mean": np.zeros(1, np.int32),
+            "stat_m2": np.zeros(1, np.int64),
+        }
+        tables = tuple(arrays.get(name, unused.get(name)) for name in fk.TABLES)
+        book = batch._book
+        self._votes = True
+        self._kernel = fk.fixed_tick
+        self._entry = None
+        self._buffers = k.decision_buffers
+        self._out = self._buffers(batch.size)
+        self._method_name = batch.config.method.name
+        self._bound = (
+            self._radius,
+            self._fp,
+            self._ip,
+            self._centres,
+            fk.parameters(fixed.settings),
+            np.ascontiguousarray(fixed.council_rows, dtype=np.int64),
+            self._foraging,
+            (book.stage, book.stage_start, book.clear_tick, book.previous, book.totals),
+            tables,
         )
 
 

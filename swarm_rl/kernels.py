@@ -289,16 +289,13 @@ def _decide_modular(b, m, learning, block, u, fp, ip, weights, learner, out, wor
     return action
 
 
-@njit(cache=True)
-def _stage(
-    b, m, tick, learning, block, heading, ranges, u, fp, ip, weights, book, learner, out, work
-):
-    """Close, learn, decide and begin the stage of row b; its decision goes to row m of `out`."""
+@njit(cache=True, inline="always")
+def _close(b, m, tick, block, heading, fp, ip, book, out):
+    """The states of row b and the close of its running stage (StageBook.close), recorded in
+    row m of `out`; returns valid, the reward, C in ticks, the length in ticks, the full state
+    and n (the robots in collision)."""
     stage, stage_start, clear_tick, previous, totals = book
-    values, counts, rate_min, rate_max, rate_stats = learner
-    d_rows, d_stage, d_sensor, d_full, d_votes, d_dist, d_action, d_n, d_valid = out[:9]
-    d_c, d_p, d_r = out[9:]
-    votes = work[0]
+    d_sensor, d_valid, d_c, d_p, d_r = out[2], out[8], out[9], out[10], out[11]
     # the states (swarm_rl.states) and n, from the float32 readings
     full, blocked, same = 0, 0, 0
     for i in range(SENSORS):
@@ -330,14 +327,50 @@ def _stage(
         totals[b, 1] += c
         totals[b, 2] += p
         totals[b, 3] += value
-        if learning and ip[I_METHOD] == 0:
-            utility = -value if ip[I_REWARD] == 2 else value
-            sample = utility / (length * dt) if ip[I_PER_TIME] else utility
-            _learn(b, previous[b], sample, fp, ip, values, counts, rate_min, rate_max, rate_stats)
     d_valid[m] = valid
     d_c[m] = c if valid else _NAN
     d_p[m] = p if valid else _NAN
     d_r[m] = value if valid else _NAN
+    return valid, value, c_ticks, length, full, n
+
+
+@njit(cache=True, inline="always")
+def _begin(b, m, tick, full, n, action, greedy, votes, book, out):
+    """Record row b's new stage in row m of `out`, then begin it (StageBook.begin)."""
+    stage, stage_start, clear_tick, previous, _ = book
+    d_rows, d_stage, d_sensor, d_full, d_votes, _, d_action, d_n = out[:8]
+    d_rows[m] = b
+    d_stage[m] = stage[b]
+    d_full[m] = full
+    d_action[m] = action
+    d_n[m] = n
+    for i in range(SENSORS):
+        d_votes[m, i] = votes[i]
+        previous[b, i] = d_sensor[m, i]
+        previous[b, SENSORS + i] = votes[i]
+    previous[b, _FULL] = full
+    previous[b, _ACTION] = action
+    previous[b, _GREEDY] = greedy
+    previous[b, _N] = n
+    stage[b] += 1
+    stage_start[b] = tick
+    clear_tick[b] = -1
+
+
+@njit(cache=True)
+def _stage(
+    b, m, tick, learning, block, heading, ranges, u, fp, ip, weights, book, learner, out, work
+):
+    """Close, learn, decide and begin the stage of row b; its decision goes to row m of `out`."""
+    previous = book[3]
+    values, counts, rate_min, rate_max, rate_stats = learner
+    d_dist = out[5]
+    votes = work[0]
+    valid, value, _, length, full, n = _close(b, m, tick, block, heading, fp, ip, book, out)
+    if valid and learning and ip[I_METHOD] == 0:
+        utility = -value if ip[I_REWARD] == 2 else value
+        sample = utility / (length * fp[F_DT]) if ip[I_PER_TIME] else utility
+        _learn(b, previous[b], sample, fp, ip, values, counts, rate_min, rate_max, rate_stats)
     method = ip[I_METHOD]
     if method == 0:
         action = _decide_modular(b, m, learning, block, u, fp, ip, weights, learner, out, work)
@@ -351,23 +384,7 @@ def _stage(
         for a in range(SENSORS):
             d_dist[m, a] = 1.0 if a == action else 0.0
             votes[a] = 0
-    # record, then begin (StageBook.begin)
-    d_rows[m] = b
-    d_stage[m] = stage[b]
-    d_full[m] = full
-    d_action[m] = action
-    d_n[m] = n
-    for i in range(SENSORS):
-        d_votes[m, i] = votes[i]
-        previous[b, i] = d_sensor[m, i]
-        previous[b, SENSORS + i] = votes[i]
-    previous[b, _FULL] = full
-    previous[b, _ACTION] = action
-    previous[b, _GREEDY] = 0 if method == 1 else 1
-    previous[b, _N] = n
-    stage[b] += 1
-    stage_start[b] = tick
-    clear_tick[b] = -1
+    _begin(b, m, tick, full, n, action, 0 if method == 1 else 1, votes, book, out)
     return action * STEP
 
 

@@ -9,7 +9,8 @@
 #      that venv;
 #   4. this project installed into it, with its ament index
 #      markers and ros2-run executables;
-#   5. the robot core's compiled kernels (swarm_rl/kernels.py, draws.py) built
+#   5. the robot core's compiled kernels (swarm_rl/kernels.py, draws.py,
+#      fixedpoint/kernels.py) built
 #      into their caches, for the installed copy and this checkout, so that
 #      no controller or sweep compiles them (several seconds) on its first tick.
 # Each step remembers a hash of its inputs and is skipped when they did not
@@ -144,15 +145,20 @@ else
 fi
 # ---- 5. the compiled robot core's caches -------------------------------------
 # numba keys a cache on its source file's path and time stamp: the installed copy
-# (new after every install) and this checkout each have their own.
-warm_hash=$(digest "$stamps/project" "$root"/swarm_rl/{kernels,draws}.py "$stamps/requirements")
+# (new after every install) and this checkout each have their own. The fixed-point
+# kernel inlines kernels.py's functions, which its own file's stamp does not see: its
+# cache in the checkout is dropped whenever one of the watched files changes.
+warm_hash=$(digest "$stamps/project" "$root"/swarm_rl/{kernels,draws,fixedpoint/kernels}.py \
+    "$stamps/requirements")
 if fresh kernels "$warm_hash"; then
     say "compiled robot core up to date"
 else
-    say "compiling the robot core's kernels (swarm_rl/kernels.py, draws.py)"
+    say "compiling the robot core's kernels (swarm_rl/kernels.py, draws.py, fixedpoint/kernels.py)"
+    rm -f "$root"/swarm_rl/fixedpoint/__pycache__/kernels.*.nb[ci]
+    warm='from swarm_rl import compiled; compiled.warm_up("compiled", fixed=True)'
     # the installed copy: outside the checkout, whatever PYTHONPATH the caller has
-    (cd / && env -u PYTHONPATH "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
-    (cd "$root" && PYTHONPATH=$root "$vpy" -c 'from swarm_rl import kernels; kernels.warm_up()')
+    (cd / && env -u PYTHONPATH "$vpy" -c "$warm")
+    (cd "$root" && PYTHONPATH=$root "$vpy" -c "$warm")
     echo "$warm_hash" > "$stamps/kernels"
 fi
 say "done: activate with 'source ${venv/#$root\//}/bin/activate'; run the tests with tools/test.sh"

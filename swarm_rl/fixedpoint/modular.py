@@ -74,14 +74,18 @@ class Settings:
             dt_ms=control_period_ms(config.foraging.control_period),
         )
 
-    def record(self) -> str:
-        """The trace's configuration line: ``C S rate_q ... W4``."""
-        enums = (
+    def codes(self) -> tuple[int, int, int, int]:
+        """The enums' integer codes (`sl_config`'s): reward, bonus_scale, credit, clear_vote."""
+        return (
             ("delta", "omega", "ei").index(self.reward),
             ("range", "std").index(self.bonus_scale),
             ("vote", "executed").index(self.credit),
             ("sector", "heading").index(self.clear_vote),
         )
+
+    def record(self) -> str:
+        """The trace's configuration line: ``C S rate_q ... W4``."""
+        enums = self.codes()
         fields = (self.states, self.rate_q, self.exploration_q, self.alpha_q, self.beta_q)
         return "C " + " ".join(map(str, (*fields, *enums, *self.weights)))
 

@@ -95,7 +95,7 @@ class ControllerNode(Node):
         self.early = 0  # observations heard before the arena's announcement (dropped)
         # the kernels loaded before the robot announces itself: its first tick is answered
         # at once (loading them takes ~1.5 s of CPU, 36 processes on 2 cores ~30 s)
-        compiled.warm_up(self.settings.core)
+        compiled.warm_up(self.settings.core, fixed=self.config.ucb.arithmetic == "fixed")
         ns = topics.namespace(self.robot)
         self.cmd_pub = self.create_publisher(RobotCommand, f"{ns}/command", topics.LOCKSTEP)
         self.decision_pub = self.create_publisher(DecisionRecord, f"{ns}/decision", topics.RECORDS)

@@ -1,7 +1,8 @@
 """The compiled robot core (issue 15) against the numpy reference: the same bits, every reading.
 
 `RobotBatch(core="compiled")` runs the tick in one numba pass
-(`swarm_rl.kernels`); `core="python"` the numpy code. Over a few hundred
+(`swarm_rl.kernels`; for the fixed-point modular method
+`swarm_rl.fixedpoint.kernels`); `core="python"` the numpy code. Over a few hundred
 ticks of a real world (learning, then greedy), both must give the same
 commands, the same decisions (every field, dtype and shape), the same learner
 tables and stage counters, and the same saved state.
@@ -45,13 +46,18 @@ READINGS = [
     {"method.name": "dynamic_window"},
     {"method.name": "dynamic_window", "avoidance.dynamic_window_clearance": 0.03},
 ]
+# the fixed-point modular method (its own kernel, swarm_rl.fixedpoint.kernels) under the
+# same readings, and a quantised setting that rounds (rate 0.3 is not a multiple of 2^-16)
+FIXED = [
+    {"ucb.arithmetic": "fixed", **reading}
+    for reading in READINGS
+    if reading.get("method.name", "modular") == "modular"
+] + [{"ucb.arithmetic": "fixed", "ucb.rate": 0.3, "ucb.exploration": 1.7, "reward.alpha": 0.7}]
 # the methods whose stages stay in numpy between two compiled passes (core "hybrid")
 HYBRID = [
     {"method.name": "r_learning"},
     {"method.name": "q_learning_ct", "reward.kind": "omega"},
     {"method.name": "r_learning_algorithmic"},
-    {"ucb.arithmetic": "fixed"},
-    {"ucb.arithmetic": "fixed", "council.sigma_unit": "step", "method.state": "extended"},
 ]
 
 
@@ -119,6 +125,11 @@ def test_compiled_and_python_paths_agree(overrides: dict) -> None:
     assert _run(overrides) > 50  # enough stages to exercise close, learn and decide
 
 
+@pytest.mark.parametrize("overrides", FIXED, ids=lambda o: ",".join(map(str, o.values())))
+def test_fixed_point_compiled_and_python_paths_agree(overrides: dict) -> None:
+    assert _run(overrides) > 50
+
+
 @pytest.mark.parametrize("overrides", HYBRID, ids=lambda o: ",".join(map(str, o.values())))
 def test_hybrid_and_python_paths_agree(overrides: dict) -> None:
     assert _run(overrides, core="hybrid") > 50
@@ -127,10 +138,13 @@ def test_hybrid_and_python_paths_agree(overrides: dict) -> None:
 def test_two_bases_and_a_robot_alone_agree() -> None:
     _run({}, arena="arena3", robots=24, worlds=1)
     _run({"method.state": "extended"}, arena="arena2", robots=1, worlds=1)
+    _run({"ucb.arithmetic": "fixed"}, arena="arena3", robots=24, worlds=1)
+    _run({"ucb.arithmetic": "fixed"}, arena="arena2", robots=1, worlds=1)
     _run({"method.name": "r_learning_algorithmic"}, "arena3", robots=24, worlds=1, core="hybrid")
 
 
-def test_a_run_resumes_across_the_paths(tmp_path) -> None:
+@pytest.mark.parametrize("overrides", [{}, {"ucb.arithmetic": "fixed"}], ids=("float", "fixed"))
+def test_a_run_resumes_across_the_paths(tmp_path, overrides: dict) -> None:
     """Saved by one path, loaded and continued by the other: the same as one path throughout."""
     from sim_world import WorldBatch, load_world_config
 
@@ -138,14 +152,15 @@ def test_a_run_resumes_across_the_paths(tmp_path) -> None:
     geometry = ArenaGeometry.from_arena(world_config.arena)
     world = WorldBatch(world_config, 12, 1)
     obs, _ = world.reset(seeds=[8])
-    first = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="compiled")
-    reference = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="python")
+    config = _config(overrides)
+    first = RobotBatch.for_worlds(config, geometry, [8], 12, core="compiled")
+    reference = RobotBatch.for_worlds(config, geometry, [8], 12, core="python")
     for _ in range(150):
         command = first.act(obs)
         reference.act(obs)
         obs, _ = world.step(command)
     first.save(tmp_path / "state.npz")
-    resumed = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="python")
+    resumed = RobotBatch.for_worlds(config, geometry, [8], 12, core="python")
     resumed.load(tmp_path / "state.npz")
     for tick in range(150):
         cr, cp = reference.act(obs), resumed.act(obs)
@@ -156,7 +171,11 @@ def test_a_run_resumes_across_the_paths(tmp_path) -> None:
 
 def test_the_core_keyword() -> None:
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
-    for overrides, compiled in (({}, "compiled"), ({"method.name": "r_learning"}, "hybrid")):
+    for overrides, compiled in (
+        ({}, "compiled"),
+        ({"ucb.arithmetic": "fixed"}, "compiled"),
+        ({"method.name": "r_learning"}, "hybrid"),
+    ):
         config = _config(overrides)
         assert RobotBatch(config, geometry, [1], [0]).core == compiled
         assert RobotBatch(config, geometry, [1], [0], core="compiled").core == compiled
@@ -176,6 +195,33 @@ def test_scalar_atan2_and_log_are_fmaths_bits() -> None:
     counts = np.concatenate([np.arange(1.0, 5000.0), rng.uniform(0.1, 1e9, 5000)])
     compiled = np.array([kernels.log(c) for c in counts])
     assert compiled.tobytes() == fmath.log(counts).tobytes()
+
+
+def test_compiled_fixed_point_functions_are_the_specs() -> None:
+    """ln_q, sqrt_q (also where x << 16 wraps 64 bits) and PCG32's draws, to the bit."""
+    from swarm_rl.fixedpoint import arith, pcg32
+    from swarm_rl.fixedpoint import kernels as fixed
+
+    rng = np.random.default_rng(5)
+    n = np.concatenate([np.arange(1, 5000), rng.integers(1, 2**32, 5000)])
+    assert [fixed.ln_q(int(v)) for v in n] == arith.ln_q(n).tolist()
+    x = np.concatenate(
+        [
+            np.arange(0, 3000),
+            rng.integers(0, 2**62, 3000),
+            2 ** np.arange(62) - 1,
+            2 ** np.arange(62),
+        ]
+    )
+    assert [fixed.sqrt_q(int(v)) for v in x] == arith.sqrt_q(x).tolist()
+    state, inc = pcg32.srandom(rng.integers(0, 2**63, 50, dtype=np.uint64), np.arange(50))
+    plain, compiled = state.copy(), state.copy()
+    rows = np.arange(50)
+    for _ in range(3):
+        expected = pcg32.draw(plain, inc, rows, 2)
+        got = [fixed.draw2(compiled, inc, b) for b in rows]
+        assert got == [tuple(r) for r in expected.tolist()]
+        assert compiled.tobytes() == plain.tobytes()
 
 
 def test_the_compiled_path_checks_observations_as_the_python_path() -> None:
