@@ -6,8 +6,8 @@ returns the trace records of docs/model.md ("Trace files"): the
 configuration ``C``, then per robot ``R`` and its ``D`` (decision inputs and
 the Python mode's action and votes) and ``L`` (update) records in order.
 The last ticks run with learning off, so greedy decisions are covered.
-Records are collected by wrapping the method's `decide` and `learn` of that
-one batch, so the robot core carries no tracing code.
+Records are read from the batch's `decisions` after every tick (whichever core
+runs it, compiled by default), so the robot core carries no tracing code.
 """
 
 from __future__ import annotations
@@ -15,16 +15,13 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
-import numpy as np
-
 from sim_world import WorldBatch, load_world_config
 from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.fixedpoint import pcg32
 from swarm_rl.fixedpoint.modular import FixedModular
+from swarm_rl.records import Decisions
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-
-_BITS = 1 << np.arange(8)
 
 
 def fixed_config(overrides: dict | None = None) -> RobotConfig:
@@ -32,33 +29,34 @@ def fixed_config(overrides: dict | None = None) -> RobotConfig:
     return with_overrides(RobotConfig(), {"ucb.arithmetic": "fixed", **(overrides or {})})
 
 
-def _attach(batch: RobotBatch, per_row: list[list[str]]) -> None:
-    """Wrap the batch's method so that every decision and update appends its record."""
-    method = batch.method
-    decide, learn = method.decide, method.learn
+def _append(
+    decisions: Decisions | None, per_row: list[list[str]], n: list[int], dt: float
+) -> None:
+    """Append the records of the stages that began in one tick (`RobotBatch.decisions`).
 
-    def traced_decide(stage, learning):
-        choice = decide(stage, learning)
-        masks = stage.block.astype(np.int64) @ _BITS  # exact: integers
-        for k, row in enumerate(stage.rows.tolist()):
-            fields = (
-                int(learning),
-                *stage.sensor_state[k].tolist(),
-                int(masks[k]),
-                int(choice.action[k]),
-                *choice.votes[k].tolist(),
-            )
-            per_row[row].append("D " + " ".join(map(str, fields)))
-        return choice
-
-    def traced_learn(done):
-        learn(done)
-        dt_ms = method.fixed.settings.dt_ms
-        for k, row in enumerate(done.rows.tolist()):
-            c, p = int(done.c_ticks[k]) * dt_ms, int(done.p_ticks[k]) * dt_ms
-            per_row[row].append(f"L {c} {p} {int(done.n[k])}")
-
-    method.decide, method.learn = traced_decide, traced_learn
+    Per row, as the method saw them: the update of the stage that ended (``L``,
+    learning on and a stage remembered; C and P in ms, the n of that stage's
+    start, kept in `n`), then the decision (``D``).
+    """
+    if decisions is None:
+        return
+    d = decisions
+    dt_ms = round(dt * 1000.0)
+    for k, row in enumerate(d.rows.tolist()):
+        if d.learning and d.previous_valid[k]:
+            # C and P are whole ticks times dt: the division gives the ticks back exactly
+            c = round(d.previous_collision_time[k] / dt) * dt_ms
+            p = round(d.previous_productive_time[k] / dt) * dt_ms
+            per_row[row].append(f"L {c} {p} {n[row]}")
+        n[row] = int(d.robots_in_collision[k])
+        fields = (
+            int(d.learning),
+            *d.sensor_state[k].tolist(),
+            int(d.full_state[k]),  # the block mask: bit i for sensor i
+            int(d.action[k]),
+            *d.votes[k].tolist(),
+        )
+        per_row[row].append("D " + " ".join(map(str, fields)))
 
 
 def record(
@@ -86,7 +84,7 @@ def record(
         config, ArenaGeometry.from_arena(world_config.arena), seeds, robots
     )
     per_row: list[list[str]] = [[] for _ in range(batch.size)]
-    _attach(batch, per_row)
+    n = [0] * batch.size
     steps = range(ticks)
     if progress:
         from tqdm import tqdm
@@ -95,6 +93,7 @@ def record(
     for tick in steps:
         batch.learning = tick < learning_ticks
         obs, _ = world.step(batch.act(obs))
+        _append(batch.decisions, per_row, n, config.foraging.control_period)
     settings = FixedModular(config, 1).settings
     lines = [
         "# fixed-point modular learner trace (docs/model.md, Trace files): "

@@ -112,7 +112,11 @@ _SIMULATION = [
     *sorted((ROOT / "swarm_rl" / "fixedpoint").glob("*.py")),
 ]
 _NOT_SIMULATION = {"render.py", "fmath.py", "testing.py"}
-_COMPILED = [ROOT / "sim_world" / "kernels.py", ROOT / "swarm_rl" / "kernels.py"]
+_COMPILED = [
+    ROOT / "sim_world" / "kernels.py",
+    ROOT / "swarm_rl" / "kernels.py",
+    ROOT / "swarm_rl" / "fixedpoint" / "kernels.py",
+]
 """The numba kernels (the world's and the robot core's): simulation modules too."""
 _DISPATCHED = re.compile(
     r"\bnp\.(exp|expm1|log|log1p|log2|log10|sin|cos|tan|arcsin|arccos|arctan|arctan2|hypot"
