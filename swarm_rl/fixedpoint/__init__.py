@@ -6,6 +6,8 @@ Modules (no rclpy; floats only where the tables are computed, on the host):
 - `pcg32`: each robot's PCG32 generator, vectorised;
 - `learner`: the batched fixed CT-UCB1 learners and the integer council;
 - `modular`: the modular method's fixed mode (quantised settings, decide, learn);
+- `kernels`: the same rules compiled (numba), one robot at a time, in the robot core's
+  tick (`fixed_tick`, run by `swarm_rl.compiled.FixedPassCore`);
 - `reference`: the same rules for one robot in plain Python ints (replays a trace);
 - `header`: the C header ``firmware/swarm_tables.h``.
 
