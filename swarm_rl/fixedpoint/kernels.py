@@ -67,7 +67,6 @@ TABLES = (
 """The learner arrays `fixed_tick` is given, in order (`FixedCTUCB1.arrays` names)."""
 _BIG = np.int64(1) << np.int64(62)  # plus / minus infinity of the keys (learner._BIG)
 _MULTIPLIER = np.uint64(6364136223846793005)  # pcg32.MULTIPLIER
-_INT32_MAX = np.int64(2**31 - 1)
 _TOP32 = np.uint64(0xFFFFFFFF)
 _LN = LN.astype(np.int64)
 _INV_SQRT = INV_SQRT.astype(np.int64)
