@@ -22,7 +22,10 @@ fills it at install (`warm_up`). numba checks a cache against the time stamp
 of the cached function's own file only: the kernels are one module for that
 reason, and the fmath constants they read (frozen into the compiled code) call
 for touching this file, or clearing ``__pycache__/kernels.*``, when fmath's
-series change.
+series change. `swarm_rl.fixedpoint.kernels.fixed_tick` (the fixed-point
+modular method's tick) inlines this module's sensing, stage book (`_close`,
+`_begin`) and steering: a change here calls for clearing its cache too
+(``swarm_rl/fixedpoint/__pycache__/kernels.*``; `tools/setup.sh` does).
 """
 
 from __future__ import annotations
