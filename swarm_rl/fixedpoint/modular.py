@@ -77,11 +77,14 @@ class Settings:
             dt_ms=control_period_ms(config.foraging.control_period),
         )
 
+    def codes(self) -> tuple[int, int, int, int]:
+        """The named settings' codes (`sl_config`'s): reward, bonus_scale, credit, clear_vote."""
+        return (self.reward, self.bonus_scale, self.credit, self.clear_vote)
+
     def record(self) -> str:
         """The trace's configuration line: ``C S rate_q ... W4``."""
         fields = (self.states, self.rate_q, self.exploration_q, self.alpha_q, self.beta_q)
-        codes = (self.reward, self.bonus_scale, self.credit, self.clear_vote)
-        return "C " + " ".join(map(str, (*fields, *codes, *self.weights)))
+        return "C " + " ".join(map(str, (*fields, *self.codes(), *self.weights)))
 
 
 class FixedModular:

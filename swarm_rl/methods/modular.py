@@ -82,9 +82,6 @@ class ModularMethod(Method):
         if self.fixed is not None:
             self.learner.seed(seeds, robot_ids)  # each robot's own PCG32
 
-    def compiled_tick(self) -> int | None:
-        return self.tick_kernel if self.fixed is None else None  # fixed: numpy stages
-
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         if self.fixed is not None:
             return self.fixed.decide(stage, learning)
