@@ -92,12 +92,13 @@ def _nodes(context):
     os.makedirs(out, exist_ok=True)
     record = _true(value["record"])
     parameters = [value["params_file"]] if value["params_file"] else []
-    common = ["--seed", value["seed"], "--arena", value["arena"]]
+    common = ["--seed", value["seed"]]
     duration = str(float(value["duration"]))  # as the launcher writes it
     arena = Node(
         package="sim_world", executable="arena", name="arena",
         output="log" if _true(value["quiet"]) else "screen",
-        arguments=[*common, "--robots", value["robots"], "--duration", duration,
+        arguments=[*common, "--arena", value["arena"], "--robots", value["robots"],
+                   "--duration", duration,
                    "--mode", value["mode"], "--summary", os.path.join(out, "arena_summary.json")],
         parameters=[*parameters, {
             "arena.recorders": 1 if record else 0,

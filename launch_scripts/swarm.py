@@ -135,7 +135,7 @@ def groups(robots: int, per_process: int) -> list[list[int]]:
 def commands(options: argparse.Namespace) -> dict[str, list[str]]:
     """The command line of every process of the run, by process name."""
     py = sys.executable
-    common = ["--seed", str(options.seed), "--arena", options.arena]
+    common = ["--seed", str(options.seed)]
     out: dict[str, list[str]] = {}
     if not options.no_record:
         rec = [py, processes.executable("swarm_rl", "recorder")]
@@ -173,7 +173,7 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
         if robot:
             out[name] += ["--ros-args", *parameter_arguments(robot, "robot.")]
     out["arena"] = [
-        py, processes.executable("sim_world", "arena"), *common,
+        py, processes.executable("sim_world", "arena"), *common, "--arena", options.arena,
         "--robots", str(options.robots), "--duration", str(options.duration),
         "--mode", options.mode, "--summary", str(options.out / "arena_summary.json"),
         "--ros-args", "-p", f"arena.recorders:={0 if options.no_record else 1}",

@@ -9,10 +9,11 @@ starts when every announcement it waits for names its run
 arena was restarted: a controller then forgets its per-run state before it
 announces (`ControllerNode.new_run`), so it answers the new arena's tick 0.
 
-The arena's announcement carries its world settings: a controller takes
-the world's tick (``world.dt``) and the arena's geometry (``world.arena``:
-side, bases) from there (`arena_terms`), never from a world.yaml of its own,
-so each quantity has one key, the arena's.
+The arena's announcement carries its robot ids and its world settings: a
+controller takes the world's tick (``world.dt``), the arena's geometry
+(``world.arena``: side, bases) and the robots that exist there from it
+(`arena_terms`), never from a world.yaml of its own, so each quantity has one
+key, the arena's.
 """
 
 from __future__ import annotations
@@ -98,12 +99,23 @@ class Announcer:
 
 @dataclass(frozen=True)
 class ArenaTerms:
-    """What a robot takes from the arena's announcement: the world's tick and the arena."""
+    """What a robot takes from the arena's announcement: the world's tick, the arena, its
+    robots."""
 
     dt: float
     """The world's tick (``world.dt``), s: an observation of tick k is at k * dt."""
     geometry: ArenaGeometry
     """The arena's side and bases (``world.arena``)."""
+    robots: tuple[int, ...] = ()
+    """The ids of the robots the arena runs (the announcement's ``robot_ids``)."""
+
+    def robot_error(self, robot: int) -> str:
+        """Why robot `robot` cannot run here ('' if it can): the arena has no such robot."""
+        if robot in self.robots:
+            return ""
+        ids = self.robots
+        have = "no robots" if not ids else f"robots {_span(ids)}"
+        return f"it runs {have}, not robot {robot}"
 
     def period_error(self, control_period: float) -> str:
         """Why a robot of control period `control_period` s cannot run here ('' if it can)."""
@@ -123,12 +135,21 @@ def arena_terms(msg: Announce) -> ArenaTerms:
         arena, bases = world["arena"], world["arena"]["bases"]
         centres = np.array([base["centre"] for base in bases], dtype=float).reshape(-1, 2)
         radii = np.array([base["radius"] for base in bases], dtype=float)
-        return ArenaTerms(float(world["dt"]), ArenaGeometry(float(arena["side"]), centres, radii))
+        geometry = ArenaGeometry(float(arena["side"]), centres, radii)
+        robots = tuple(int(robot) for robot in msg.robot_ids)
+        return ArenaTerms(float(world["dt"]), geometry, robots)
     except (ValueError, KeyError, TypeError) as error:
         raise ValueError(
             f"the arena {msg.node} announced no usable world settings (dt, arena side and "
             f"bases): {type(error).__name__}: {error}"
         ) from None
+
+
+def _span(ids: tuple[int, ...]) -> str:
+    """``0-35`` for consecutive ids, else ``0, 2, 5``."""
+    if list(ids) == list(range(ids[0], ids[0] + len(ids))):
+        return f"{ids[0]}-{ids[-1]}" if len(ids) > 1 else str(ids[0])
+    return ", ".join(map(str, ids))
 
 
 def carried_over(brain: RobotBatch) -> RobotBatch:

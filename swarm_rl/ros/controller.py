@@ -13,12 +13,12 @@ once, for its observation. ROS's own ``use_sim_time`` (off by default) makes
 the node's clock follow ``/clock`` when asked, e.g. for log times; it changes
 no decision.
 
-The world's tick (dt) and the arena's geometry (side, bases) come with the
-arena's announcement of its run (`swarm_rl.ros.announcer.arena_terms`), never
-from a world.yaml of the controller's own; it refuses a run (one line, exit 2)
-whose dt differs from its ``robot.foraging.control_period``. Its ``arena``
-and ``world_config`` parameters serve only the start-up check that its robot
-ids fit that arena (a typo in ``--robot-id`` stops it at once).
+Everything the robot knows of the world comes with the arena's announcement
+of its run (`swarm_rl.ros.announcer.arena_terms`): the world's tick (dt), the
+arena's geometry (side, bases) and its robot ids, never a world.yaml of the
+controller's own. A controller whose robot is not among the arena's refuses
+the run (one line, exit 2): a typo in ``--robot-id`` stops it at the first
+announcement.
 
 The node is a thin adapter over a brain (`swarm_rl.ros.brain.Brain`, no
 rclpy): it hands the brain its robot's observations and the arena's runs,
@@ -41,8 +41,6 @@ from typing import Any
 from rclpy.node import Node
 from swarm_msgs.msg import Announce, DecisionRecord, RobotCommand, RobotObservation
 
-from sim_world.capacity import PlacementError, check_fits
-from sim_world.config import load_world_config
 from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
 from swarm_contracts.ros.settings import ControllerNodeConfig, load_ros_config
@@ -60,10 +58,10 @@ class ControllerNode(Node):
 
     `robot` is the robot's id (None: from the namespace), `seed` the run's
     root seed, `config`/`settings` the defaults of the robot's and the node's
-    parameters, `arena`/`world_file` the arena its robot id must fit (checked at
-    start-up; the geometry the robot uses is the arena node's, `new_run`).
-    With `own_brain` the node thinks in a brain of one of its own; without,
-    `build` gives it the brain it shares with other nodes (`think_in`).
+    parameters (the world's dt, the arena's geometry and robots come with
+    the arena's run, `new_run`). With `own_brain` the node thinks in a brain
+    of one of its own; without, `build` gives it the brain it shares with
+    other nodes (`think_in`).
     """
 
     def __init__(
@@ -72,19 +70,14 @@ class ControllerNode(Node):
         seed: int,
         config: RobotConfig,
         settings: ControllerNodeConfig,
-        arena: str,
-        world_file: str,
         namespace: str | None = None,
         own_brain: bool = True,
     ) -> None:
         super().__init__("controller", namespace=namespace)
         self.robot = self._robot_id(robot)
         self.seed = self._declare("seed", seed, "Root seed of the run.")
-        arena = self._declare("arena", arena, "Arena name in world.yaml (its geometry).")
-        world_file = self._declare("world_config", world_file, "world.yaml ('' = packaged).")
         self.config = params.configure(self, config, "robot.")
         self.settings = params.configure(self, settings, "controller.")
-        _check_id(arena, world_file, self.robot)
         self.dt: float | None = None
         """The world's tick, s, from the arena's announcement (None until one is heard)."""
         self.geometry: ArenaGeometry | None = None
@@ -131,15 +124,17 @@ class ControllerNode(Node):
     def new_run(self, previous: int, msg: Announce) -> bool:
         """A new run id from the arena (`msg`); False when this node refuses the run.
 
-        The run's dt and arena geometry are the arena's (`arena_terms`); a dt
-        other than the robot's control period is refused (`refusal`, exit 2).
+        The run's dt, arena geometry and robot ids are the arena's
+        (`arena_terms`); a run without this node's robot, or of a dt other
+        than the robot's control period, is refused (`refusal`, exit 2).
         After another run id, the arena was restarted: the brain drops the
         old run's state and keeps what it learned (`Brain.new_run`). Then the
         node announces itself for the new run.
         """
         try:
             terms = arena_terms(msg)
-            if problem := terms.period_error(self.config.foraging.control_period):
+            problem = terms.robot_error(self.robot)
+            if problem := problem or terms.period_error(self.config.foraging.control_period):
                 raise ValueError(f"the arena {msg.node}: {problem}")
         except ValueError as error:
             self.refusal = f"controller: robot {self.robot}: {error}"
@@ -183,14 +178,6 @@ class ControllerNode(Node):
         self.brain.offer(self.robot, msg)
 
 
-def _check_id(arena: str, world_file: str, robot: int) -> None:
-    """ConfigError if robot `robot` cannot exist in arena `arena` (a typo, surely)."""
-    try:
-        check_fits(load_world_config(world_file or None, arena), robot + 1)
-    except PlacementError as error:
-        raise ConfigError(f"controller: robot_id {robot}: {error}") from None
-
-
 def parse_ids(text: str) -> list[int]:
     """Robot ids from ``"3"``, ``"0-15"`` or ``"0,2,5-7"``."""
     ids: list[int] = []
@@ -210,8 +197,6 @@ def _options(own: list[str]) -> Any:
     parser.add_argument("--robot-id", type=int, help="this robot's id (default: namespace)")
     parser.add_argument("--robots", help="host several robots in one process: 0-15, 0,2,5-7")
     parser.add_argument("--seed", type=int, default=0, help="root seed of the run (default 0)")
-    parser.add_argument("--arena", default="arena1", help="arena name in world.yaml")
-    parser.add_argument("--world-config", default="", help="world.yaml (default: packaged)")
     parser.add_argument("--robot-config", type=Path, help="robot.yaml (default: packaged)")
     parser.add_argument("--ros-config", type=Path, help="ros.yaml (default: packaged)")
     parser.add_argument("--method", help="overrides robot.method.name")
@@ -244,20 +229,13 @@ def build(options: Any) -> list[ControllerNode]:
     config = with_overrides(config, {k: v for k, v in given.items() if v is not None})
     settings = load_ros_config(options.ros_config).controller
     hosted = parse_ids(options.robots) if options.robots else [options.robot_id]
-    if options.robots:  # refused before thousands of nodes are built
-        try:
-            world = load_world_config(options.world_config or None, options.arena)
-            check_fits(world, max(hosted) + 1)
-        except PlacementError as error:
-            raise ConfigError(f"controller: --robots {options.robots}: {error}") from None
     batch = len(hosted) > 1 and not options.no_batch
     nodes = []
     for robot in hosted:
         ns = None if robot is None else topics.namespace(robot)
         node_settings = _settings_for(settings, options, -1 if robot is None else robot)
         nodes.append(ControllerNode(
-            robot, options.seed, config, node_settings, options.arena, options.world_config,
-            ns, own_brain=not batch,
+            robot, options.seed, config, node_settings, ns, own_brain=not batch,
         ))  # fmt: skip
     if batch:
         first = nodes[0]

@@ -4,9 +4,10 @@ Every module's imports are walked with `ast` (nothing is executed):
 ``swarm_contracts`` imports neither core nor the harnesses; the world
 (`sim_world`) never imports the robot (`swarm_rl`); the robot, its controller
 node included, never imports the world; neither core imports the harnesses
-(`swarm_harness`), which compose the two. The controller node imports from the
-world only what `ALLOWED` names, each with its reason. `sim_world` keeps no
-alias modules for the contracts' old paths.
+(`swarm_harness`), which compose the two. No module is excepted: the controller
+node takes everything it knows of the world (dt, geometry, robot ids) from the
+arena's announcement. `sim_world` keeps no alias modules for the contracts' old
+paths.
 """
 
 from __future__ import annotations
@@ -21,18 +22,6 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-
-ALLOWED: dict[tuple[str, str], str] = {
-    ("swarm_rl/ros/controller.py", "sim_world.config"): (
-        "at start-up, before any arena is heard, the controller checks that its robot ids "
-        "fit the arena its --arena names (a typo stops it at once, exit 2); the dt and the "
-        "geometry the robot uses come from the arena's announcement (issue 14)"
-    ),
-    ("swarm_rl/ros/controller.py", "sim_world.capacity"): (
-        "the same start-up check of the robot ids (`check_fits`, no compiled kernel)"
-    ),
-}
-"""Named exceptions to the rules below: (path prefix, imported module) -> why."""
 
 RULES: list[tuple[str, tuple[str, ...], tuple[str, ...], str]] = [
     (
@@ -75,7 +64,7 @@ def _within(name: str, module: str) -> bool:
 
 
 def violations(root: Path = ROOT) -> list[str]:
-    """Every import that breaks a rule in `RULES` and is not in `ALLOWED`."""
+    """Every import that breaks a rule in `RULES`."""
     found = []
     paths = [p for top in PACKAGES for p in root.glob(f"{top}/**/*.py")]
     for path in sorted(paths):
@@ -84,10 +73,7 @@ def violations(root: Path = ROOT) -> list[str]:
             if not rel.startswith(prefix) or rel.startswith(excepted):
                 continue
             for line, name in imported_modules(path, root):
-                allowed = any(
-                    rel.startswith(where) and _within(name, module) for (where, module) in ALLOWED
-                )
-                if not allowed and any(_within(name, module) for module in forbidden):
+                if any(_within(name, module) for module in forbidden):
                     found.append(f"{rel}:{line}: imports {name} ({rule})")
     return found
 
@@ -95,15 +81,6 @@ def violations(root: Path = ROOT) -> list[str]:
 def test_the_layers_hold() -> None:
     found = violations()
     assert not found, "imports across the layers (docs/architecture.md):\n" + "\n".join(found)
-
-
-def test_every_exception_is_still_needed() -> None:
-    used = set()
-    for path in ROOT.glob("swarm_rl/**/*.py"):
-        rel = path.relative_to(ROOT).as_posix()
-        for _, name in imported_modules(path):
-            used |= {key for key in ALLOWED if rel.startswith(key[0]) and _within(name, key[1])}
-    assert used == set(ALLOWED), f"exceptions no longer needed: {set(ALLOWED) - used}"
 
 
 def test_the_world_keeps_no_alias_modules() -> None:
@@ -126,7 +103,7 @@ def test_the_world_keeps_no_alias_modules() -> None:
         ("swarm_rl/robot.py", "from sim_world import World\n"),
         ("swarm_rl/learners/x.py", "from sim_world.config import WorldConfig\n"),
         ("swarm_rl/ros/controller.py", "from sim_world.world import World\n"),
-        ("swarm_rl/ros/controller.py", "from sim_world import config, world\n"),
+        ("swarm_rl/ros/controller.py", "from sim_world.capacity import check_fits\n"),
         ("swarm_rl/fixedpoint/arith.py", "from sim_world import World\n"),
         ("swarm_rl/robot.py", "from swarm_harness.experiments import protocol\n"),
         ("swarm_rl/ros/recorder.py", "import swarm_harness.bag.reader\n"),
@@ -142,16 +119,14 @@ def test_the_check_would_catch_a_forbidden_import(tmp_path: Path, where: str, so
     assert len(violations(tmp_path)) == 1, source
 
 
-def test_the_check_lets_the_named_exceptions_through(tmp_path: Path) -> None:
+def test_the_controller_has_no_exception_left(tmp_path: Path) -> None:
+    # issue 26: its start-up check of the robot ids against world.yaml (sim_world.config,
+    # sim_world.capacity) gave way to the arena's announced robot ids
     path = tmp_path / "swarm_rl" / "ros" / "controller.py"
     path.parent.mkdir(parents=True)
     path.write_text(
         "from sim_world.config import load_world_config\nfrom sim_world import capacity\n"
     )
-    assert violations(tmp_path) == []
-    # only there, and only those: the rest of the controller side takes the arena's word
-    (path.parent / "brain.py").write_text("from sim_world.config import WorldConfig\n")
-    path.write_text("from sim_world import placement\n")
     assert len(violations(tmp_path)) == 2
 
 
@@ -165,11 +140,10 @@ def _loaded_after(imports: str, modules: tuple[str, ...]) -> list[str]:
     return ast.literal_eval(out.stdout.strip())
 
 
-def test_the_controller_loads_no_compiled_kernels() -> None:
-    # Its dt and arena come from the arena's announcement; its start-up check of
-    # the robot ids (sim_world.capacity) needs no numba either.
+def test_the_controller_loads_no_compiled_kernels_and_no_world() -> None:
+    # Its dt, arena and robot ids come from the arena's announcement.
     imports = "import swarm_rl.ros.controller, swarm_rl.ros.brain"
-    assert _loaded_after(imports, ("numba", "pymunk", "sim_world.placement")) == []
+    assert _loaded_after(imports, ("numba", "pymunk", "sim_world")) == []
 
 
 def test_the_contracts_and_the_world_package_load_no_compiled_kernels() -> None:

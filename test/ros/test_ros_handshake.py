@@ -196,6 +196,24 @@ def test_a_controller_refuses_an_arena_of_another_dt(group: Group, tmp_path: Pat
     assert group.wait("arena", timeout=120) == 2  # no controller announced itself for it
 
 
+def test_a_controller_refuses_an_arena_without_its_robot(group: Group, tmp_path: Path) -> None:
+    # The arena's robot ids come with its announcement: a controller started for a
+    # robot the arena does not run (a typo in --robot-id) says so in one line, exit 2.
+    group.start("c4", _argv(CONTROLLER, "--robot-id", "4"))
+    log = tmp_path / "c4.log"
+    # ready before the arena starts: the arena gives up on it after 15 s
+    _wait_for(lambda: "ready" in log.read_text(), 120, "the controller to be ready")
+    group.start("arena", _argv(
+        ARENA, "--robots", "2", "--duration", "2",
+        "--ros-args", "-p", "arena.startup_timeout:=15.0",
+    ))  # fmt: skip
+    assert group.wait("c4", timeout=120) == 2
+    log = log.read_text()
+    refusal = "ERROR: controller: robot 4: the arena /arena: it runs robots 0-1, not robot 4\n"
+    assert refusal in log and "Traceback" not in log, log
+    assert group.wait("arena", timeout=120) == 2  # no controller announced itself for it
+
+
 def test_a_recorder_that_dies_stops_the_run(group: Group, tmp_path: Path) -> None:
     group.start("recorder", _argv(RECORDER, "--out", str(tmp_path / "bag"), "--robots", "2"))
     group.start("c", _argv(CONTROLLER, "--robots", "0-1"))

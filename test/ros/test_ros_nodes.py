@@ -109,7 +109,7 @@ def test_controller_parameters_come_from_the_robot_config(ros_args) -> None:
     from swarm_rl.ros.controller import ControllerNode
 
     config = load_robot_config()
-    node = ControllerNode(2, 5, config, load_ros_config().controller, "arena1", "")
+    node = ControllerNode(2, 5, config, load_ros_config().controller)
     try:
         assert node.get_parameter("use_sim_time").value is False  # time from observations
         assert node.config.method.name == "random" and node.brain.batch.learning is False
@@ -132,9 +132,9 @@ def test_controllers_take_dt_and_arena_from_the_arenas_announcement(ros_args) ->
 
     bases = [{"centre": [0.3, 0.3], "radius": 0.1}, {"centre": [0.9, 0.9], "radius": 0.2}]
     world = configio.with_overrides(load_world_config(None, "arena1"), {"arena.bases": bases})
-    msg = Announce(role=Announce.ROLE_ARENA, run=9, node="/arena",
+    msg = Announce(role=Announce.ROLE_ARENA, run=9, node="/arena", robot_ids=[0, 1, 2],
                    settings=json.dumps(world.model_dump(mode="json")))  # fmt: skip
-    single = ControllerNode(2, 5, load_robot_config(), load_ros_config().controller, "arena1", "")
+    single = ControllerNode(2, 5, load_robot_config(), load_ros_config().controller)
     hosted = build(_options(["--robots", "0-1"])[1])
     try:
         assert single.dt is None and single.brain.batch.geometry is None
@@ -149,6 +149,11 @@ def test_controllers_take_dt_and_arena_from_the_arenas_announcement(ros_args) ->
         other = configio.with_overrides(world, {"dt": 0.05})
         msg.run, msg.settings = 10, json.dumps(other.model_dump(mode="json"))
         assert single.new_run(9, msg) is False and "its world.dt is 0.05 s" in single.refusal
+        # the arena's robots are the announcement's: robot 2 is not among 0-1
+        msg.run, msg.robot_ids = 11, [0, 1]
+        assert single.new_run(10, msg) is False
+        refusal = "controller: robot 2: the arena /arena: it runs robots 0-1, not robot 2"
+        assert single.refusal == refusal
     finally:
         for node in [single, *hosted]:
             node.destroy_node()
@@ -201,7 +206,7 @@ from swarm_rl.config import load_robot_config
 from swarm_rl.ros.controller import ControllerNode
 rclpy.init()
 settings = configio.with_overrides(load_ros_config().controller, {"core": sys.argv[1]})
-node = ControllerNode(0, 1, load_robot_config(), settings, "arena1", "")
+node = ControllerNode(0, 1, load_robot_config(), settings)
 # the kernels are loaded before the node announces itself, or not at all (python)
 print(node.brain.batch.core_request, "numba" in sys.modules, "swarm_rl.kernels" in sys.modules)
 node.destroy_node()

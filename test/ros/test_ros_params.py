@@ -40,8 +40,7 @@ def test_an_integer_is_taken_where_a_float_is_declared(ros_args) -> None:
     from swarm_rl.ros.controller import ControllerNode
 
     arena = ArenaNode(load_world_config(None, "arena1"), load_ros_config().arena, 1, 0)
-    controller = ControllerNode(0, 0, load_robot_config(), load_ros_config().controller,
-                                "arena1", "")  # fmt: skip
+    controller = ControllerNode(0, 0, load_robot_config(), load_ros_config().controller)
     try:
         assert arena.settings.duration == 60.0 and arena.settings.command_timeout == 10.0
         assert arena.config.dt == 1.0 and controller.settings.save_period == 30.0
@@ -88,8 +87,6 @@ CASES = [
     (CONTROLLER, ["--robot-id", "0", "--ros-args", "-p", "robot.method.nmae:=random"],
      "robot.method.nmae: no such parameter"),
     (ARENA, ["--robots", "5000"], "cannot fit arena arena1"),
-    (CONTROLLER, ["--robots", "0-4999"], "--robots 0-4999: 5000 robots"),
-    (CONTROLLER, ["--robot-id", "4999"], "robot_id 4999: 5000 robots"),
     (ARENA, ["--ros-args", "--params-file", "BAD"], "bad ROS arguments: Couldn't parse params"),
     (CONTROLLER, ["--ros-args", "--params-file", "BAD"], "bad ROS arguments"),
     (RECORDER, ["--out", "OUT", "--ros-args", "--params-file", "BAD"], "bad ROS arguments"),
