@@ -72,7 +72,9 @@ def setup(
     world = WorldBatch(world_config, robots, worlds)
     seeds = list(range(worlds))
     obs, _ = world.reset(seeds=seeds)
-    batch = RobotBatch.for_worlds(config, geometry, seeds, robots, learning=learning, core=CORE)
+    batch = RobotBatch.for_worlds(
+        config, geometry, seeds, robots, dt=world_config.dt, learning=learning, core=CORE
+    )
     return world, batch, obs, config, geometry, seeds
 
 
@@ -164,7 +166,7 @@ def robot_alone(method: str, arena: str, worlds: int, ticks: int) -> None:
         obs, _ = world.step(robots.act(obs))
     best = np.inf
     for _ in range(3):
-        fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, core=CORE)
+        fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, dt=robots.dt, core=CORE)
         start = time.process_time()
         for o in recorded:
             fresh.act(o)
@@ -205,7 +207,7 @@ def arithmetic(arena: str, worlds: int, ticks: int, repeats: int = 3) -> None:
                 recorded.append(obs)
                 obs, _ = world.step(robots.act(obs))
             both[mode] = min(both[mode], time.process_time() - cpu)
-            fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, core=CORE)
+            fresh = RobotBatch.for_worlds(config, geometry, seeds, ROBOTS, dt=robots.dt, core=CORE)
             cpu = time.process_time()
             for o in recorded:
                 fresh.act(o)
@@ -248,7 +250,9 @@ def cores(method: str, arena: str, worlds: int, ticks: int, repeats: int = 3) ->
             recorded.append(obs)
             obs, _ = world.step(robots.act(obs))
         best = _best(
-            functools.partial(RobotBatch.for_worlds, config, geometry, seeds, ROBOTS),
+            functools.partial(
+                RobotBatch.for_worlds, config, geometry, seeds, ROBOTS, dt=robots.dt
+            ),
             recorded,
             repeats,
         )
@@ -260,7 +264,7 @@ def cores(method: str, arena: str, worlds: int, ticks: int, repeats: int = 3) ->
         if count == 1:  # a controller: robot 0 of this world, a batch of one
             alone = [select_rows(o, [0]) for o in recorded]
             best = _best(
-                functools.partial(RobotBatch, config, geometry, seeds[:1], [0]),
+                functools.partial(RobotBatch, config, geometry, seeds[:1], [0], dt=robots.dt),
                 alone,
                 repeats,
             )

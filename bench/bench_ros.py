@@ -37,9 +37,11 @@ sys.path.insert(0, str(ROOT))
 from machine_info import describe, machine  # noqa: E402
 
 from launch_scripts import swarm  # noqa: E402
+from sim_world.config import load_world_config  # noqa: E402
 from swarm_rl.ros import processes  # noqa: E402
 
-DT = 0.1
+DT = load_world_config().dt
+"""The world's tick, s (world.yaml's, as the arena runs it)."""
 
 
 def peak_rss_mb(pid: int) -> float:
@@ -96,7 +98,7 @@ def core_alone(robots: int, ticks: int = 600) -> float:
     logged `act` time against.
     """
     from launch_scripts.inprocess import as_messages
-    from sim_world import World, load_world_config
+    from sim_world import World
     from swarm_contracts.types import Command
     from swarm_rl.config import load_robot_config
     from swarm_rl.robot import ArenaGeometry, RobotBatch
@@ -106,7 +108,7 @@ def core_alone(robots: int, ticks: int = 600) -> float:
     config = load_robot_config()  # the controllers' (the swarm runs modular, learning)
 
     def brains() -> list:
-        return [RobotBatch(config, geometry, [1], [i]) for i in range(robots)]
+        return [RobotBatch(config, geometry, [1], [i], dt=world_config.dt) for i in range(robots)]
 
     world, live = World(world_config, robots), brains()
     obs, _ = world.reset(seed=1)

@@ -166,7 +166,7 @@ def run_case(
     seeds = list(range(seed, seed + worlds))
     world = WorldBatch(world_config, robots, worlds)
     obs, _ = world.reset(seeds=seeds)
-    batch = RobotBatch.for_worlds(config, geometry, seeds, robots)
+    batch = RobotBatch.for_worlds(config, geometry, seeds, robots, dt=world_config.dt)
     h = hashlib.sha256()
     _observation(h, obs)
     for tick in range(ticks):

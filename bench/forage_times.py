@@ -29,7 +29,9 @@ def times(arena: str, robots: int, seeds: list[int], ticks: int) -> tuple[float,
     obs, _ = world.reset(seeds=seeds)
     robot_config = with_overrides(RobotConfig(), {"method.name": "random"}, "forage_times")
     geometry = ArenaGeometry.from_arena(config.arena)
-    batch = RobotBatch.for_worlds(robot_config, geometry, seeds, robots, learning=False)
+    batch = RobotBatch.for_worlds(
+        robot_config, geometry, seeds, robots, dt=config.dt, learning=False
+    )
     picked: dict[int, int] = {}
     dropped: dict[int, int] = {}
     carry, search, walls = [], [], 0

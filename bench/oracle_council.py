@@ -50,7 +50,7 @@ def arm(arena: str, robots: int, seeds: list[int], method: str, robot: dict, tic
     obs, _ = world.reset(seeds=seeds)
     batch = RobotBatch.for_worlds(
         config, ArenaGeometry.from_arena(world_config.arena), seeds, robots,
-        learning=method == "modular_learning",
+        dt=world_config.dt, learning=method == "modular_learning",
     )  # fmt: skip
     if method == "modular_oracle":
         batch.method.uses_surroundings = True  # it needs the ranges

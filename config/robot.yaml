@@ -1,8 +1,8 @@
 # The robot: foraging, collision avoidance, rewards, learners (swarm_rl.config.RobotConfig).
 # Units: m, s, rad; degrees only in keys ending in _deg. The readings of the
-# paper behind these numbers: docs/model.md, section "Robot".
+# paper behind these numbers: docs/model.md, section "Robot". The tick is the
+# world's (world.dt in world.yaml): the robot takes it from the world, as the arena.
 foraging:
-  control_period: 0.1          # s; must equal the world's dt
   collision_radius: 0.04       # m from the body surface (paper Section 5.1)
   cruise_speed: 0.1            # m/s (Krembot top speed 0.25)
   max_angular_speed: 6.5       # rad/s: a Krembot turns 180 deg in 0.48 s (the world clamps at 375 deg/s)

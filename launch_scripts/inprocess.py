@@ -65,7 +65,7 @@ def run(
     observation, _ = world.reset(seed=seed)
     brain = RobotBatch(
         robot_config, ArenaGeometry.from_arena(config.arena), [seed] * robots,
-        list(range(robots)), learning=learning,
+        list(range(robots)), dt=config.dt, learning=learning,
     )  # fmt: skip
     poses = np.empty((ticks, robots, 3))
     delivered = np.empty(ticks, dtype=np.int64)

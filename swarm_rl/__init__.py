@@ -2,10 +2,11 @@
 
 Public API (docs/architecture.md, "Robot core API"):
 
-- `RobotBatch(config, geometry, seeds, robot_ids, *, learning=True)`: B robots
+- `RobotBatch(config, geometry, seeds, robot_ids, *, dt, learning=True)`: B robots
   as arrays; `act(observation) -> Command`; `decisions` after `act`;
   `counters()`, `reset_counters()`; `learning`; `save(path)`, `load(path)`;
-  `RobotBatch.for_worlds(config, geometry, seeds, robots)` for world-major rows.
+  `RobotBatch.for_worlds(config, geometry, seeds, robots, *, dt)` for world-major rows;
+  `dt` is the world's tick (``world.dt``), as the geometry is the world's arena.
 - `ArenaGeometry(side, base_centres, base_radii)`, `ArenaGeometry.from_arena`.
 - `RobotConfig`, `load_robot_config` (config/robot.yaml).
 - `Decisions`, `DecisionRecord`, `StageCounters`: what the core reports.

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import ConfigDict, Field, ValidationError, field_validator, model_validator
-from pydantic_core import InitErrorDetails
+from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from swarm_contracts.configio import (
     Config,
@@ -51,10 +51,13 @@ def __getattr__(name: str) -> Any:
 
 
 class ForagingConfig(Config):
-    """The foraging state machine shared by every method (paper Section 5.1)."""
+    """The foraging state machine shared by every method (paper Section 5.1).
 
-    control_period: float = Field(0.1, gt=0.0)
-    """Seconds per control tick; must equal the world's dt (checked on the first tick)."""
+    The robot's tick is the world's (``world.dt``), not a robot setting: the robot
+    core takes it as it takes the arena's geometry (`swarm_rl.robot.RobotBatch`'s
+    ``dt``; a ROS controller from the arena's announcement).
+    """
+
     collision_radius: float = Field(0.04, gt=0.0)
     """Metres from the body surface: a robot this close starts a stage, a wall a turn."""
     cruise_speed: float = Field(0.1, gt=0.0, le=0.25)
@@ -73,6 +76,19 @@ class ForagingConfig(Config):
     """Turning back from a wall: heading + 180 deg + uniform within +- this, degrees."""
     wall_escape_time: float = Field(2.0, ge=0.0)
     """Seconds the wall-escape heading is held before wandering or homing resumes."""
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_control_period(cls, data: Any) -> Any:
+        # issue 26: the key of older robot.yaml files; an unknown key is an error, this
+        # one says where the tick lives now
+        if isinstance(data, dict) and "control_period" in data:
+            raise PydanticCustomError(
+                "removed_key",
+                "control_period is no longer a robot setting: the tick is the world's "
+                "(world.dt in world.yaml, announced by a ROS arena); remove the key",
+            )
+        return data
 
 
 class AvoidanceConfig(Config):

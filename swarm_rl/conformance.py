@@ -32,7 +32,7 @@ from swarm_contracts.configio import with_overrides
 from . import memory, registry
 from .config import RobotConfig
 from .robot import ArenaGeometry, RobotBatch
-from .testing import scripted_observation, select_rows
+from .testing import DT, scripted_observation, select_rows
 
 __all__ = [
     "CHECKS",
@@ -60,7 +60,7 @@ def _config(name: str, state: str = "binary", variant: str | None = None) -> Rob
 def _batch(name: str, state: str = "binary", *, learning: bool = True) -> RobotBatch:
     state, _, variant = state.partition("/")
     config = _config(name, state, variant or None)
-    return RobotBatch.for_worlds(config, GEOMETRY, SEEDS, ROBOTS, learning=learning)
+    return RobotBatch.for_worlds(config, GEOMETRY, SEEDS, ROBOTS, dt=DT, learning=learning)
 
 
 def _drive(batch: RobotBatch, ticks: range) -> np.ndarray:
@@ -98,7 +98,7 @@ def check_alone_as_in_batch(name: str, ticks: int = 600) -> None:
     for state in _states(name):
         batch = _batch(name, state)
         alone = {
-            row: RobotBatch(batch.config, GEOMETRY, [SEEDS[row // ROBOTS]], [row % ROBOTS])
+            row: RobotBatch(batch.config, GEOMETRY, [SEEDS[row // ROBOTS]], [row % ROBOTS], dt=DT)
             for row in (1, 5)
         }
         decisions = 0

@@ -159,9 +159,17 @@ class Method:
         (under the `variants` entry `variant`, None: the defaults)."""
         return {"binary": Layout(0)}
 
+    dt: float | None = None
+    """The world's tick, s (`set_dt`; None until the batch knows it)."""
+
     def __init__(self, config: RobotConfig, robots: int) -> None:
         self.config = config
         self.robots = robots
+
+    def set_dt(self, dt: float) -> None:
+        """The world's tick, s: called by `RobotBatch` once it knows it, before any `decide`
+        (ValueError when the method cannot run at that tick)."""
+        self.dt = dt
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
         """Learner state by name (empty for non-learning methods)."""
@@ -254,6 +262,11 @@ class ModularMethod(Method):
         # a clear learner's fixed vote: its sensor's own direction, or the robot's heading
         self.clear_votes = _OWN_DIRECTION if config.council.clear_vote == "sector" else _AHEAD
         self.per_time = not rewards.is_rate(config.reward)
+
+    def set_dt(self, dt: float) -> None:
+        super().set_dt(dt)
+        if self.fixed is not None:  # its durations are whole ms
+            self.fixed.set_dt(dt)
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
         return self.learner.arrays()

@@ -220,8 +220,9 @@ def runtime_copy(batch: RobotBatch, *, tables: bool = False) -> RobotBatch:
     or with ``tables=True`` a copy of `batch`'s.
     """
     copy = type(batch)(
-        batch.config, batch.geometry, batch.streams.seeds, batch.robot_ids, learning=batch.learning
-    )
+        batch.config, batch.geometry, batch.streams.seeds, batch.robot_ids,
+        dt=batch.dt, learning=batch.learning,
+    )  # fmt: skip
     for name, target in copy.runtime.items():
         target[...] = batch.runtime[name]
     if tables:

@@ -100,6 +100,10 @@ class RobotBatch:
         geometry: the arena's side and bases; None until it is known (a ROS
             controller learns it from the arena's announcement and sets
             `geometry` before the first `act`, which refuses to run without it).
+        dt: the world's tick (``world.dt``), s: an observation of tick k is at
+            k * dt. Like the geometry it is the world's, never a robot setting:
+            in-process from the world's configuration, in ROS from the arena's
+            announcement (None until then; `dt` is set before the first `act`).
         seeds: (B,) root seed of each row's world.
         robot_ids: (B,) each row's robot index in its world (its stream is
             ``swarm_contracts.seeding.robot_stream(seed, id)``).
@@ -116,6 +120,7 @@ class RobotBatch:
         seeds: np.ndarray,
         robot_ids: np.ndarray,
         *,
+        dt: float | None,
         learning: bool = True,
         core: str = "auto",
     ) -> None:
@@ -132,11 +137,9 @@ class RobotBatch:
         self.decisions: Decisions | None = None
         """The stages that began during the last `act`, or None when none did."""
         fc = config.foraging
-        self._dt = fc.control_period
-        self._action_ticks = max(1, round(config.avoidance.action_time / self._dt))
+        self._dt: float | None = None
         self._end_when_clear = config.avoidance.end == "clear"
         self._c_until_free = config.avoidance.collision_ends == "foraging"
-        self._escape_ticks = max(1, round(fc.wall_escape_time / self._dt))
         self._turn_limit = np.radians(fc.turn_in_place_deg)
         self._radius = fc.collision_radius
         self._wander_p = fc.wander_turn_probability
@@ -147,6 +150,28 @@ class RobotBatch:
         self._init_state()
         self.core_request = core
         """The ``core`` asked for (auto, compiled, python); `core` says which one runs."""
+        if core not in compiled.CORES:
+            raise ValueError(f"core must be one of {compiled.CORES}, got {core!r}")
+        self._compiled = None
+        self.core = "python"  # chosen (`_select_core`) once the dt is known
+        self.dt = dt
+
+    @property
+    def dt(self) -> float | None:
+        """The world's tick, s (None until known); setting it derives the tick counts."""
+        return self._dt
+
+    @dt.setter
+    def dt(self, dt: float | None) -> None:
+        if dt == self._dt:
+            return
+        if dt is None or not dt > 0:
+            raise ValueError(f"robot batch: the world's dt must be positive, got {dt!r} s")
+        self.method.set_dt(dt)  # ValueError when the method cannot run at this tick
+        self._dt = float(dt)
+        self._action_ticks = max(1, round(self.config.avoidance.action_time / self._dt))
+        self._escape_ticks = max(1, round(self.config.foraging.wall_escape_time / self._dt))
+        self._book.dt = self._dt
         self._select_core()
 
     def _select_core(self) -> None:
@@ -166,6 +191,7 @@ class RobotBatch:
         seeds: list[int] | np.ndarray,
         robots: int,
         *,
+        dt: float,
         learning: bool = True,
         core: str = "auto",
     ) -> RobotBatch:
@@ -173,7 +199,7 @@ class RobotBatch:
         seeds = np.asarray(seeds, dtype=np.int64)
         rows_seed = np.repeat(seeds, robots)
         rows_id = np.tile(np.arange(robots), len(seeds))
-        return cls(config, geometry, rows_seed, rows_id, learning=learning, core=core)
+        return cls(config, geometry, rows_seed, rows_id, dt=dt, learning=learning, core=core)
 
     def _init_state(self) -> None:
         b = self.size
@@ -247,8 +273,8 @@ class RobotBatch:
         time = obs.time if isinstance(obs.time, float) else float(np.ravel(obs.time)[0])
         if abs(time - expected) > 1e-6 * max(1.0, expected):
             raise ValueError(
-                f"observation time {obs.time} s at tick {tick} does not match the robot's "
-                f"control period {self._dt} s (foraging.control_period must equal the world's dt)"
+                f"observation time {obs.time} s at tick {tick} does not match the world's dt "
+                f"{self._dt} s this robot batch was given"
             )
         return tick, ranges, kinds, pose, carrying
 
@@ -256,6 +282,8 @@ class RobotBatch:
         """One control tick: the command (B rows) answering `obs` (an `Observation`)."""
         if self.geometry is None:
             raise ValueError("robot batch: the arena geometry is not known yet (set `geometry`)")
+        if self._dt is None:
+            raise ValueError("robot batch: the world's dt is not known yet (set `dt`)")
         if self._compiled is not None:
             stale = self._compiled.method is not self.method  # replaced, e.g. by envs.stage
             if stale or self._compiled.geometry is not self.geometry:  # set by a ROS run

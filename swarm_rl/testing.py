@@ -14,6 +14,10 @@ import numpy as np
 
 from .states import KIND_ROBOT, KIND_WALL, SENSORS
 
+DT = 0.1
+"""The tick of these hand-made observations, s (their time is tick * DT): a robot batch
+that reads them is given this dt, as an in-process run gives it its world's."""
+
 
 @dataclass
 class FakeObservation:
@@ -30,7 +34,7 @@ class FakeObservation:
 
 
 def clear_observation(
-    robots: int, tick: int = 0, dt: float = 0.1, pose: np.ndarray | None = None
+    robots: int, tick: int = 0, dt: float = DT, pose: np.ndarray | None = None
 ) -> FakeObservation:
     """B robots sensing nothing, at `pose` (B, 3) (default: (0.5, 0.5, 0))."""
     if pose is None:

@@ -173,7 +173,12 @@ class ForagingStageEnv(ParallelEnv):
         obs, _ = self.world.reset(seed=self._seed)
         geometry = ArenaGeometry.from_arena(self.world_config.arena)
         self.robot_batch = RobotBatch.for_worlds(
-            self.robot_config, geometry, [self._seed], self.robots, learning=True
+            self.robot_config,
+            geometry,
+            [self._seed],
+            self.robots,
+            dt=self.world_config.dt,
+            learning=True,
         )
         self.robot_batch.method = _ExternalMethod(self.robot_config, self.robots, self)
         self.delivered = np.zeros(self.robots, dtype=np.int64)

@@ -41,12 +41,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from sim_world.config import WorldConfig, load_world_config
 from sim_world.world import WorldBatch
-from swarm_contracts.configio import ConfigError, with_overrides
+from swarm_contracts.configio import with_overrides
 from swarm_contracts.provenance import settings_hash
 from swarm_contracts.types import Command, Observation
-from swarm_harness.experiments.sweep import RunSpec, Task
+from swarm_harness.experiments.sweep import RunSpec, Task, world_config
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.persistence import runtime_copy
 from swarm_rl.robot import ArenaGeometry, RobotBatch
@@ -57,23 +56,12 @@ PROGRESS_TICKS = 500
 """Ticks between progress reports."""
 
 
-def world_config(run: RunSpec) -> WorldConfig:
-    """The world configuration of `run`: the packaged world.yaml, its arena, its overrides."""
-    config = load_world_config(arena=run.arena)
-    if run.world:
-        config = with_overrides(config, dict(run.world), "experiment file: world")
-    if not math.isclose(config.dt, run.dt):
-        raise ConfigError(f"experiment: world dt is {config.dt} s but the run assumes {run.dt} s")
-    return config
-
-
 def robot_config(run: RunSpec) -> RobotConfig:
     """The robot configuration of `run`: robot.yaml with its method, reward and overrides."""
     settings: dict[str, object] = {"method.name": run.method}
     if run.learns:
         settings["reward.kind"] = run.reward
     settings.update(dict(run.robot))
-    settings["foraging.control_period"] = run.dt
     return with_overrides(load_robot_config(), settings, "experiment file: robot")
 
 
@@ -99,8 +87,9 @@ class Swarms:
         self.robots = robots
 
     @classmethod
-    def build(cls, runs: tuple[RunSpec, ...], geometry: ArenaGeometry) -> Swarms:
-        """The robots of `runs` (one world each, in order)."""
+    def build(cls, runs: tuple[RunSpec, ...], geometry: ArenaGeometry, dt: float) -> Swarms:
+        """The robots of `runs` (one world each, in order) in an arena of `geometry`, on the
+        world's tick `dt` (s)."""
         parts = []
         n, start = runs[0].robots, 0
         while start < len(runs):
@@ -110,7 +99,7 @@ class Swarms:
             seeds = [run.seed for run in runs[start:stop]]
             learns = runs[start].learns
             config = robot_config(runs[start])
-            batch = RobotBatch.for_worlds(config, geometry, seeds, n, learning=learns)
+            batch = RobotBatch.for_worlds(config, geometry, seeds, n, dt=dt, learning=learns)
             parts.append((slice(start * n, stop * n), batch, learns))
             start = stop
         return cls(parts, n)
@@ -239,7 +228,7 @@ def run_task(
     wcfg = world_config(first)
     world = WorldBatch(wcfg, first.robots, len(runs))
     observation, _ = world.reset(seeds=[run.seed for run in runs])
-    robots = Swarms.build(runs, ArenaGeometry.from_arena(wcfg.arena))
+    robots = Swarms.build(runs, ArenaGeometry.from_arena(wcfg.arena), wcfg.dt)
     w = len(runs)
     _, learned, curve = _phase(
         world, robots, observation, first.learning_ticks, first.window_ticks, progress

@@ -13,18 +13,28 @@ lengths, so they can be stacked into one `WorldBatch`; the runs of one method
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass, field, replace
 
+from sim_world.config import WorldConfig, load_world_config
+from swarm_contracts.configio import with_overrides
 from swarm_harness.experiments.schema import Comparison, Experiment, Reading
 from swarm_rl import registry
 
-__all__ = ["Line", "RunSpec", "Task", "expand", "lines_of", "make_tasks", "runs_of_line"]
+__all__ = [
+    "Line",
+    "RunSpec",
+    "Task",
+    "expand",
+    "lines_of",
+    "make_tasks",
+    "runs_of_line",
+    "world_config",
+]
 
-DEFAULT_DT = 0.1
-"""The world's control period unless an experiment overrides ``dt``, s."""
 NOT_APPLICABLE = "none"
 """Reward / action space recorded for methods that do not learn."""
 
@@ -86,11 +96,9 @@ class RunSpec:
 
     @property
     def dt(self) -> float:
-        """Control period, s: the world override ``dt`` if set, else 0.1 (10 Hz).
-
-        The protocol checks it against the world configuration it loads.
-        """
-        return float(dict(self.world).get("dt", DEFAULT_DT))
+        """The world's tick, s: ``world.dt`` of world.yaml under the run's world overrides
+        (the one key; the robots are given it too, `protocol.Swarms.build`)."""
+        return world_config(self).dt
 
     @property
     def learning_ticks(self) -> int:
@@ -280,3 +288,16 @@ def make_tasks(runs: Iterable[RunSpec], rows_per_batch: int) -> list[Task]:
             tasks.append(Task(tuple(members[start:stop])))
     tasks.sort(key=lambda t: (-t.robot_steps, t.task_id))
     return tasks
+
+
+def world_config(run: RunSpec) -> WorldConfig:
+    """The world configuration of `run`: the packaged world.yaml, its arena, its overrides."""
+    return _world_config(run.arena, json.dumps(dict(run.world), sort_keys=True))
+
+
+@functools.cache
+def _world_config(arena: str, overrides: str) -> WorldConfig:
+    config = load_world_config(arena=arena)
+    if world := json.loads(overrides):
+        config = with_overrides(config, world, "experiment file: world")
+    return config

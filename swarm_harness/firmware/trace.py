@@ -53,7 +53,7 @@ def _attach(batch: RobotBatch, per_row: list[list[str]]) -> None:
 
     def traced_learn(done):
         learn(done)
-        dt_ms = method.fixed.settings.dt_ms
+        dt_ms = method.fixed.dt_ms
         for k, row in enumerate(done.rows.tolist()):
             c, p = int(done.c_ticks[k]) * dt_ms, int(done.p_ticks[k]) * dt_ms
             per_row[row].append(f"L {c} {p} {int(done.n[k])}")
@@ -83,7 +83,7 @@ def record(
     world = WorldBatch(world_config, robots, len(seeds))
     obs, _ = world.reset(seeds=seeds)
     batch = RobotBatch.for_worlds(
-        config, ArenaGeometry.from_arena(world_config.arena), seeds, robots
+        config, ArenaGeometry.from_arena(world_config.arena), seeds, robots, dt=world_config.dt
     )
     per_row: list[list[str]] = [[] for _ in range(batch.size)]
     _attach(batch, per_row)

@@ -28,13 +28,12 @@ _OWN_DIRECTION = np.arange(SENSORS)[None, :]
 _AHEAD = np.zeros((1, SENSORS), dtype=np.int64)
 
 
-def control_period_ms(period: float) -> int:
-    """The control period in whole ms; any other period is refused (ValueError)."""
-    ms = round(period * 1000.0)
-    if ms < 1 or abs(period * 1000.0 - ms) > 1e-9 * ms:
+def whole_ms(dt: float) -> int:
+    """The world's tick `dt` (s) in whole ms; any other tick is refused (ValueError)."""
+    ms = round(dt * 1000.0)
+    if ms < 1 or abs(dt * 1000.0 - ms) > 1e-9 * ms:
         raise ValueError(
-            f"ucb.arithmetic: fixed needs a control period of a whole number of ms, got "
-            f"foraging.control_period = {period!r} s"
+            f"ucb.arithmetic: fixed needs a tick of a whole number of ms, got world.dt = {dt!r} s"
         )
     return ms
 
@@ -54,7 +53,6 @@ class Settings:
     clear_vote: str
     weights: tuple[int, ...]
     """The council kernel W[0..4]."""
-    dt_ms: int
 
     @classmethod
     def from_config(cls, config: RobotConfig) -> Settings:
@@ -71,7 +69,6 @@ class Settings:
             credit=cc.credit,
             clear_vote=cc.clear_vote,
             weights=tuple(int(w) for w in kernel_q(cc.sigma, cc.sigma_unit)),
-            dt_ms=control_period_ms(config.foraging.control_period),
         )
 
     def record(self) -> str:
@@ -96,6 +93,12 @@ class FixedModular:
         )
         self.council_rows = council_rows(s.weights)
         self.clear_votes = _OWN_DIRECTION if s.clear_vote == "sector" else _AHEAD
+        self.dt_ms: int | None = None
+        """The world's tick in whole ms (`set_dt`): the stages' durations, C and P, in ms."""
+
+    def set_dt(self, dt: float) -> None:
+        """The world's tick, s; ValueError unless it is a whole number of ms."""
+        self.dt_ms = whole_ms(dt)
 
     def decide(self, stage: StageInput, learning: bool) -> Choice:
         """Decision steps 1-4 for the robots of `stage`."""
@@ -119,8 +122,8 @@ class FixedModular:
     def learn(self, done: Transition) -> None:
         """Update steps 1-4 with the finished stages (integer ticks from the stage book)."""
         s = self.settings
-        c_ms = done.c_ticks * s.dt_ms
-        p_ms = done.p_ticks * s.dt_ms
+        c_ms = done.c_ticks * self.dt_ms
+        p_ms = done.p_ticks * self.dt_ms
         x = reward_rate(s.reward, c_ms, p_ms, done.n, s.alpha_q, s.beta_q)
         arms = done.action[:, None] if s.credit == "executed" else done.votes
         self.learner.update(done.rows, done.sensor_state, arms, x)

@@ -117,13 +117,6 @@ class ArenaTerms:
         have = "no robots" if not ids else f"robots {_span(ids)}"
         return f"it runs {have}, not robot {robot}"
 
-    def period_error(self, control_period: float) -> str:
-        """Why a robot of control period `control_period` s cannot run here ('' if it can)."""
-        if abs(self.dt - control_period) <= 1e-9 * control_period:
-            return ""
-        return (f"its world.dt is {self.dt:g} s, this robot's robot.foraging.control_period "
-                f"{control_period:g} s: they must be equal")  # fmt: skip
-
 
 def arena_terms(msg: Announce) -> ArenaTerms:
     """The dt and arena geometry in the arena's announcement `msg` (its settings, JSON).
@@ -162,7 +155,7 @@ def carried_over(brain: RobotBatch) -> RobotBatch:
     from the seed, as in any run's tick 0.
     """
     fresh = RobotBatch(brain.config, brain.geometry, brain.streams.seeds.tolist(),
-                       brain.robot_ids.tolist(), learning=brain.learning,
+                       brain.robot_ids.tolist(), dt=brain.dt, learning=brain.learning,
                        core=brain.core_request)  # fmt: skip
     learned = brain.learner_arrays()
     for name, target in fresh.learner_arrays().items():

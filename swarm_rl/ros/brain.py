@@ -65,8 +65,10 @@ class Brain:
         policy_in: str = "", policy_out: str = "", save_period: float = 0.0,
         core: str = "auto",
     ) -> None:  # fmt: skip
-        self.batch = RobotBatch(config, None, [seed] * len(ids), ids, learning=learning, core=core)
-        """The robot core; None geometry until the arena's run brings it."""
+        self.batch = RobotBatch(
+            config, None, [seed] * len(ids), ids, dt=None, learning=learning, core=core
+        )
+        """The robot core; no geometry and no dt until the arena's run brings them."""
         self.ids, self.policy_out, self.save_period = list(ids), policy_out, save_period
         self.who = f"robot {ids[0]}" if len(ids) == 1 else f"robots {ids[0]}-{ids[-1]}"
         """How the logs name these robots: ``robot 3`` or ``robots 0-15``."""
@@ -143,14 +145,16 @@ class Brain:
         run's state goes (the last answers, whose ticks the new run counts up
         to again; the save schedule; the robots' stages, foraging state and
         random streams); what the robots learned stays (`carried_over`).
+        ValueError when the robots cannot run at the run's dt (the fixed-point
+        learner needs whole ms).
         """
         if run == self.run:
             return  # another of this brain's nodes has already brought it
-        self.run, self.dt = run, terms.dt
+        batch = carried_over(self.batch) if restarted else self.batch
+        batch.dt, batch.geometry = terms.dt, terms.geometry
+        self.run, self.dt, self.batch = run, terms.dt, batch
         if restarted:
             self._new_run_state()
-            self.batch = carried_over(self.batch)
-        self.batch.geometry = terms.geometry
 
     def save(self) -> None:
         """Write the learner (and runtime) state to policy_out, atomically; no-op without one."""

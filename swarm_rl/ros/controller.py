@@ -125,17 +125,17 @@ class ControllerNode(Node):
         """A new run id from the arena (`msg`); False when this node refuses the run.
 
         The run's dt, arena geometry and robot ids are the arena's
-        (`arena_terms`); a run without this node's robot, or of a dt other
-        than the robot's control period, is refused (`refusal`, exit 2).
+        (`arena_terms`); a run without this node's robot, or of a dt the
+        robot cannot run at (`Brain.new_run`), is refused (`refusal`, exit 2).
         After another run id, the arena was restarted: the brain drops the
         old run's state and keeps what it learned (`Brain.new_run`). Then the
         node announces itself for the new run.
         """
         try:
             terms = arena_terms(msg)
-            problem = terms.robot_error(self.robot)
-            if problem := problem or terms.period_error(self.config.foraging.control_period):
+            if problem := terms.robot_error(self.robot):
                 raise ValueError(f"the arena {msg.node}: {problem}")
+            self.brain.new_run(msg.run, terms, restarted=bool(previous))
         except ValueError as error:
             self.refusal = f"controller: robot {self.robot}: {error}"
             log.error("%s", self.refusal)
@@ -145,7 +145,6 @@ class ControllerNode(Node):
         if previous:
             log.info("robot %d: new run %016x (the arena restarted): its state reset, the "
                      "learned tables kept", self.robot, msg.run)  # fmt: skip
-        self.brain.new_run(msg.run, terms, restarted=bool(previous))
         return True
 
     def _declare(self, name: str, default: Any, description: str) -> Any:

@@ -106,7 +106,7 @@ def test_world_clones_are_bit_identical() -> None:
     observation, _ = world.reset(seeds=[0, 1, 2])
     geometry = ArenaGeometry.from_arena(config.arena)
     modular = next(r for r in expand(experiment_from(SMALL)) if r.method == "modular")
-    robots = RobotBatch.for_worlds(robot_config(modular), geometry, [0, 1, 2], 6)
+    robots = RobotBatch.for_worlds(robot_config(modular), geometry, [0, 1, 2], 6, dt=config.dt)
     for _ in range(200):
         observation, _ = world.step(robots.act(observation))
     a, b, part = world.clone(), world.clone(), world.clone([2, 0])
@@ -130,7 +130,7 @@ def test_runtime_copy_has_fresh_tables() -> None:
     config = load_world_config(arena="arena1")
     run = next(r for r in expand(experiment_from(SMALL)) if r.method == "modular")
     robots = RobotBatch.for_worlds(
-        robot_config(run), ArenaGeometry.from_arena(config.arena), [5], 4
+        robot_config(run), ArenaGeometry.from_arena(config.arena), [5], 4, dt=config.dt
     )
     untouched = {k: v.copy() for k, v in robots.learner_arrays().items()}
     world = WorldBatch(config, 4, 1)

@@ -79,13 +79,13 @@ def test_the_committed_header_is_a_fresh_generation():
     assert "#include <stdint.h>" in text and "#ifndef SWARM_TABLES_H" in text
 
 
-@pytest.mark.parametrize("period", [0.1005, 0.00025])
-def test_a_control_period_of_no_whole_ms_is_refused(period):
-    from swarm_rl.fixedpoint.modular import control_period_ms
+@pytest.mark.parametrize("dt", [0.1005, 0.00025])
+def test_a_tick_of_no_whole_ms_is_refused(dt):
+    from swarm_rl.fixedpoint.modular import whole_ms
 
     with pytest.raises(ValueError, match="whole number of ms"):
-        control_period_ms(period)
-    assert control_period_ms(0.1) == 100 and control_period_ms(0.05) == 50
+        whole_ms(dt)
+    assert whole_ms(0.1) == 100 and whole_ms(0.05) == 50
 
 
 def test_isqrt_int64_path_equals_the_uint64_path():

@@ -16,7 +16,7 @@ from sim_world import WorldBatch, load_world_config
 from swarm_harness.firmware import trace
 from swarm_rl.fixedpoint import reference
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.testing import select_rows
+from swarm_rl.testing import DT, select_rows
 
 
 def _expected(records: list[str]) -> list[tuple[int, list[int]]]:
@@ -106,15 +106,18 @@ def _two_worlds(overrides: dict, seeds: list[int]):
     world = WorldBatch(world_config, 12, 2)
     obs, _ = world.reset(seeds=seeds)
     geometry = ArenaGeometry.from_arena(world_config.arena)
-    return trace.fixed_config(overrides), geometry, world, obs
+    return trace.fixed_config(overrides), geometry, world, obs  # world.config.dt: the tick
 
 
 def test_one_robot_alone_decides_as_in_the_batch_in_a_world():
     """Fixed mode: a robot fed its own observations is its row of a 2-world batch."""
     config, geometry, world, obs = _two_worlds({"council.sigma_unit": "step"}, [5, 6])
-    batch = RobotBatch.for_worlds(config, geometry, [5, 6], 12)
+    batch = RobotBatch.for_worlds(config, geometry, [5, 6], 12, dt=world.config.dt)
     rows = (3, 19)
-    alone = {row: RobotBatch(config, geometry, [5 + row // 12], [row % 12]) for row in rows}
+    alone = {
+        row: RobotBatch(config, geometry, [5 + row // 12], [row % 12], dt=world.config.dt)
+        for row in rows
+    }
     decided = 0
     for tick in range(500):
         batch.learning = alone[3].learning = alone[19].learning = tick < 400
@@ -137,7 +140,7 @@ def test_one_robot_alone_decides_as_in_the_batch_in_a_world():
 def test_save_and_resume_mid_run_is_the_uninterrupted_run(tmp_path):
     """Fixed mode in a world: save at tick 260 (PCG32 state included), resume, same future."""
     config, geometry, world, obs = _two_worlds({"ucb.bonus_scale": "range"}, [7, 8])
-    straight = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
+    straight = RobotBatch.for_worlds(config, geometry, [7, 8], 12, dt=world.config.dt)
     observations = []
     for _ in range(520):
         observations.append(obs)
@@ -145,11 +148,11 @@ def test_save_and_resume_mid_run_is_the_uninterrupted_run(tmp_path):
         if len(observations) == 260:
             straight.save(tmp_path / "mid.npz")
             saved_tables = {k: v.copy() for k, v in straight.learner_arrays().items()}
-    resumed = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
+    resumed = RobotBatch.for_worlds(config, geometry, [7, 8], 12, dt=world.config.dt)
     resumed.load(tmp_path / "mid.npz")
     for name, array in resumed.learner_arrays().items():
         assert np.array_equal(array, saved_tables[name]), name
-    replay = RobotBatch.for_worlds(config, geometry, [7, 8], 12)
+    replay = RobotBatch.for_worlds(config, geometry, [7, 8], 12, dt=world.config.dt)
     for o in observations[:260]:
         replay.act(o)
     decided = 0
@@ -165,11 +168,11 @@ def test_save_and_resume_mid_run_is_the_uninterrupted_run(tmp_path):
 def test_a_policy_only_load_keeps_each_robots_own_generator(tmp_path):
     config = trace.fixed_config()
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
-    trained = RobotBatch.for_worlds(config, geometry, [4], 6)
+    trained = RobotBatch.for_worlds(config, geometry, [4], 6, dt=DT)
     trained.learner_arrays()["values"][:] = 7  # stand-in for a learned policy
     trained.learner_arrays()["pcg_state"][:] = 12345
     trained.save(tmp_path / "policy.npz")
-    robot = RobotBatch(config, geometry, [9], [2])
+    robot = RobotBatch(config, geometry, [9], [2], dt=DT)
     own = {k: robot.learner_arrays()[k].copy() for k in ("pcg_state", "pcg_inc")}
     robot.load(tmp_path / "policy.npz", policy_only=True, rows=[3])
     assert (robot.learner_arrays()["values"] == 7).all()

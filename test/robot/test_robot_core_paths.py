@@ -19,6 +19,7 @@ from swarm_contracts.configio import with_overrides
 from swarm_rl import kernels
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
+from swarm_rl.testing import DT
 
 TICKS = 300
 
@@ -101,8 +102,12 @@ def _run(
     seeds = list(range(3, 3 + worlds))
     world = WorldBatch(world_config, robots, worlds)
     obs, _ = world.reset(seeds=seeds)
-    python = RobotBatch.for_worlds(config, geometry, seeds, robots, core="python")
-    compiled = RobotBatch.for_worlds(config, geometry, seeds, robots, core="compiled")
+    python = RobotBatch.for_worlds(
+        config, geometry, seeds, robots, core="python", dt=world_config.dt
+    )
+    compiled = RobotBatch.for_worlds(
+        config, geometry, seeds, robots, core="compiled", dt=world_config.dt
+    )
     assert (python.core, compiled.core) == ("python", core)
     for tick in range(TICKS):
         if tick == TICKS // 2:
@@ -138,14 +143,20 @@ def test_a_run_resumes_across_the_paths(tmp_path) -> None:
     geometry = ArenaGeometry.from_arena(world_config.arena)
     world = WorldBatch(world_config, 12, 1)
     obs, _ = world.reset(seeds=[8])
-    first = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="compiled")
-    reference = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="python")
+    first = RobotBatch.for_worlds(
+        RobotConfig(), geometry, [8], 12, core="compiled", dt=world_config.dt
+    )
+    reference = RobotBatch.for_worlds(
+        RobotConfig(), geometry, [8], 12, core="python", dt=world_config.dt
+    )
     for _ in range(150):
         command = first.act(obs)
         reference.act(obs)
         obs, _ = world.step(command)
     first.save(tmp_path / "state.npz")
-    resumed = RobotBatch.for_worlds(RobotConfig(), geometry, [8], 12, core="python")
+    resumed = RobotBatch.for_worlds(
+        RobotConfig(), geometry, [8], 12, core="python", dt=world_config.dt
+    )
     resumed.load(tmp_path / "state.npz")
     for tick in range(150):
         cr, cp = reference.act(obs), resumed.act(obs)
@@ -158,11 +169,11 @@ def test_the_core_keyword() -> None:
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
     for overrides, compiled in (({}, "compiled"), ({"method.name": "r_learning"}, "hybrid")):
         config = _config(overrides)
-        assert RobotBatch(config, geometry, [1], [0]).core == compiled
-        assert RobotBatch(config, geometry, [1], [0], core="compiled").core == compiled
-        assert RobotBatch(config, geometry, [1], [0], core="python").core == "python"
+        assert RobotBatch(config, geometry, [1], [0], dt=DT).core == compiled
+        assert RobotBatch(config, geometry, [1], [0], core="compiled", dt=DT).core == compiled
+        assert RobotBatch(config, geometry, [1], [0], core="python", dt=DT).core == "python"
     with pytest.raises(ValueError, match="core must be one of"):
-        RobotBatch(RobotConfig(), geometry, [1], [0], core="numba")
+        RobotBatch(RobotConfig(), geometry, [1], [0], core="numba", dt=DT)
 
 
 def test_scalar_atan2_and_log_are_fmaths_bits() -> None:
@@ -183,12 +194,12 @@ def test_the_compiled_path_checks_observations_as_the_python_path() -> None:
 
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
     for core in ("python", "compiled"):
-        robots = RobotBatch(RobotConfig(), geometry, [1, 1], [0, 1], core=core)
+        robots = RobotBatch(RobotConfig(), geometry, [1, 1], [0, 1], core=core, dt=DT)
         with pytest.raises(ValueError, match=r"must be \(2, 8\)"):
             robots.act(scripted_observation(0, 3))
         wrong_time = scripted_observation(4, 2)
         wrong_time.time = 0.7
-        with pytest.raises(ValueError, match="does not match the robot's control period"):
+        with pytest.raises(ValueError, match="does not match the world's dt"):
             robots.act(wrong_time)
 
 
@@ -221,7 +232,7 @@ def test_a_method_replaced_after_construction_is_the_one_that_runs() -> None:
 
     geometry = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
     config = _config({"method.name": "random"})
-    robots = RobotBatch(config, geometry, [1] * 6, np.arange(6))
+    robots = RobotBatch(config, geometry, [1] * 6, np.arange(6), dt=DT)
     assert robots.core == "compiled"
     robots.method = Ahead(config, 6)
     actions = []

@@ -7,7 +7,7 @@ import numpy as np
 
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.testing import scripted_observation, select_rows
+from swarm_rl.testing import DT, scripted_observation, select_rows
 
 GEOMETRY = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
 
@@ -16,7 +16,7 @@ def test_different_seeds_give_different_runs():
     config = RobotConfig()
     runs = []
     for seed in (1, 2):
-        robot = RobotBatch(config, GEOMETRY, [seed], [0])
+        robot = RobotBatch(config, GEOMETRY, [seed], [0], dt=DT)
         observations = (select_rows(scripted_observation(t, 6), [0]) for t in range(200))
         runs.append([robot.act(obs).angular[0] for obs in observations])
     assert runs[0] != runs[1]
@@ -32,8 +32,8 @@ def test_float32_messages_give_the_same_commands():
     geometry = ArenaGeometry.from_arena(world_config.arena)
     world = World(world_config, 12)
     obs, _ = world.reset(seed=5)
-    direct = RobotBatch(RobotConfig(), geometry, [5] * 12, np.arange(12))
-    via_messages = RobotBatch(RobotConfig(), geometry, [5] * 12, np.arange(12))
+    direct = RobotBatch(RobotConfig(), geometry, [5] * 12, np.arange(12), dt=world_config.dt)
+    via_messages = RobotBatch(RobotConfig(), geometry, [5] * 12, np.arange(12), dt=world_config.dt)
     stages = 0
     for _ in range(1500):
         cmd = direct.act(obs)

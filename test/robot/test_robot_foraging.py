@@ -10,7 +10,7 @@ from swarm_rl import actions
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.states import extended_states, full_state
-from swarm_rl.testing import clear_observation, sense
+from swarm_rl.testing import DT, clear_observation, sense
 
 GEOMETRY = ArenaGeometry(1.2247, [[0.3, 0.3], [0.9, 0.9]], [0.15, 0.15])
 
@@ -21,7 +21,7 @@ def same_angle(a, b) -> bool:
 
 def robot(method="modular", **over) -> RobotBatch:
     config = with_overrides(RobotConfig(), {"method.name": method, **over})
-    return RobotBatch(config, GEOMETRY, [2], [0])
+    return RobotBatch(config, GEOMETRY, [2], [0], dt=DT)
 
 
 def test_carrying_robot_heads_for_the_nearest_base():
@@ -68,7 +68,7 @@ def test_wander_is_a_random_walk_at_cruise_speed():
 def test_wall_ahead_turns_the_robot_back_at_a_random_angle():
     backs = []
     for seed in range(40):
-        r = RobotBatch(RobotConfig(), GEOMETRY, [seed], [0])
+        r = RobotBatch(RobotConfig(), GEOMETRY, [seed], [0], dt=DT)
         obs = sense(clear_observation(1, 0, pose=np.array([[0.6, 0.6, 0.0]])), 0, 0, 0.03, 2)
         cmd = r.act(obs)
         assert r.decisions is None  # walls never start a stage
@@ -152,5 +152,31 @@ def test_bad_observations_are_clear_errors():
     with pytest.raises(ValueError, match=r"must be \(1, 8\)"):
         r.act(obs)
     obs = clear_observation(1, 3, dt=0.05)
-    with pytest.raises(ValueError, match="control_period"):
+    with pytest.raises(ValueError, match=r"does not match the world.s dt 0\.1 s"):
         r.act(obs)
+
+
+def test_an_old_robot_file_with_control_period_names_the_key(tmp_path):
+    # issue 26: the tick is the world's (world.dt); an old robot.yaml says where it went
+    from swarm_contracts.configio import ConfigError, load
+
+    old = tmp_path / "robot.yaml"
+    old.write_text("foraging:\n  control_period: 0.1\n  cruise_speed: 0.1\n")
+    with pytest.raises(ConfigError) as caught:
+        load(RobotConfig, old)
+    message = str(caught.value)
+    assert f"{old}: foraging: control_period is no longer a robot setting" in message
+    assert "world.dt" in message
+    with pytest.raises(ConfigError, match=r"foraging\.control_period"):
+        with_overrides(RobotConfig(), {"foraging.control_period": 0.1})
+
+
+def test_a_fixed_point_robot_refuses_a_tick_of_no_whole_ms():
+    config = with_overrides(RobotConfig(), {"ucb.arithmetic": "fixed"})
+    with pytest.raises(ValueError, match=r"whole number of ms, got world\.dt = 0\.1005 s"):
+        RobotBatch(config, GEOMETRY, [2], [0], dt=0.1005)
+    told = RobotBatch(config, GEOMETRY, [2], [0], dt=None)
+    with pytest.raises(ValueError, match="whole number of ms"):
+        told.dt = 0.1005
+    told.dt = 0.05
+    assert told.method.fixed.dt_ms == 50

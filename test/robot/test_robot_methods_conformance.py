@@ -14,6 +14,7 @@ from swarm_harness.experiments.schema import Experiment
 from swarm_rl import conformance, registry
 from swarm_rl.config import RobotConfig, default_config_path
 from swarm_rl.robot import RobotBatch
+from swarm_rl.testing import DT
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = "blind_bandit"
@@ -82,7 +83,7 @@ def test_a_method_from_outside_registers_and_conforms(example, tmp_path):
     (tmp_path / "robot.yaml").write_text(yaml.safe_dump(data))
     config = load(RobotConfig, tmp_path / "robot.yaml")
     assert config.blind_bandit.epsilon == 0.5
-    assert RobotBatch(config, conformance.GEOMETRY, [0], [0]).method.epsilon == 0.5
+    assert RobotBatch(config, conformance.GEOMETRY, [0], [0], dt=DT).method.epsilon == 0.5
     with pytest.raises(ConfigError, match=r"blind_bandit\.epsilon: .*less than or equal to 1"):
         with_overrides(config, {"blind_bandit.epsilon": 2.0})
     with pytest.raises(ConfigError, match=r"blind_bandit\.epsilom: Extra inputs"):
@@ -111,7 +112,7 @@ def test_an_entry_point_is_honoured(example, monkeypatch):
     assert registry.names()[-1] == EXAMPLE
     assert registry.section(EXAMPLE).__name__ == "BlindBanditConfig"
     config = with_overrides(RobotConfig(), {"method.name": EXAMPLE})
-    assert type(RobotBatch(config, conformance.GEOMETRY, [0], [0]).method).name == EXAMPLE
+    assert type(RobotBatch(config, conformance.GEOMETRY, [0], [0], dt=DT).method).name == EXAMPLE
 
 
 def test_a_bad_entry_point_is_a_clear_error(example, monkeypatch):

@@ -13,7 +13,7 @@ from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.persistence import LearnerStateError, read
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.testing import clear_observation, sense
+from swarm_rl.testing import DT, clear_observation, sense
 
 GEOMETRY = ArenaGeometry(1.2247, [[0.3, 0.3], [0.9, 0.9]], [0.15, 0.15])
 ROBOTS = 3
@@ -44,7 +44,7 @@ def drive(batch: RobotBatch, ticks: range) -> list[np.ndarray]:
 
 def make(method: str = "modular", **over) -> RobotBatch:
     config = with_overrides(RobotConfig(), {"method.name": method, **over})
-    return RobotBatch(config, GEOMETRY, [5] * ROBOTS, np.arange(ROBOTS))
+    return RobotBatch(config, GEOMETRY, [5] * ROBOTS, np.arange(ROBOTS), dt=DT)
 
 
 def test_policy_moves_to_another_robot(tmp_path):
@@ -52,7 +52,7 @@ def test_policy_moves_to_another_robot(tmp_path):
     drive(trained, range(0, 500))
     path = tmp_path / "policy.npz"
     trained.save(path, runtime=False)
-    single = RobotBatch(trained.config, GEOMETRY, [9], [0], learning=False)
+    single = RobotBatch(trained.config, GEOMETRY, [9], [0], learning=False, dt=DT)
     single.load(path, policy_only=True, rows=[2])
     for name, arr in single.learner_arrays().items():
         assert np.array_equal(arr[0], trained.learner_arrays()[name][2])
@@ -84,14 +84,14 @@ def test_other_state_size_is_an_error(tmp_path):
 
 def test_other_batch_size_is_an_error(tmp_path):
     make().save(tmp_path / "b.npz")
-    single = RobotBatch(RobotConfig(), GEOMETRY, [5], [0])
+    single = RobotBatch(RobotConfig(), GEOMETRY, [5], [0], dt=DT)
     with pytest.raises(LearnerStateError, match="holds 3 robots, this batch has 1"):
         single.load(tmp_path / "b.npz", policy_only=True)
 
 
 def test_other_robots_cannot_resume(tmp_path):
     make().save(tmp_path / "b.npz")
-    other = RobotBatch(RobotConfig(), GEOMETRY, [6] * ROBOTS, np.arange(ROBOTS))
+    other = RobotBatch(RobotConfig(), GEOMETRY, [6] * ROBOTS, np.arange(ROBOTS), dt=DT)
     with pytest.raises(LearnerStateError, match="seeds/ids differ"):
         other.load(tmp_path / "b.npz")
 

@@ -13,7 +13,7 @@ from swarm_contracts.configio import with_overrides
 from swarm_rl import registry, rewards
 from swarm_rl.config import RewardConfig, RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
-from swarm_rl.testing import clear_observation, sense
+from swarm_rl.testing import DT, clear_observation, sense
 
 GEOMETRY = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
 
@@ -21,7 +21,7 @@ GEOMETRY = ArenaGeometry(1.2247, [[0.61, 0.61]], [0.15])
 def run(script: dict[int, list[tuple[int, float]]], ticks: int, method="modular", **over):
     """Run one robot; script[tick] lists (sensor, neighbour heading) of robots 0.02 m away."""
     config = with_overrides(RobotConfig(), {"method.name": method, **over})
-    robot = RobotBatch(config, GEOMETRY, [1], [0])
+    robot = RobotBatch(config, GEOMETRY, [1], [0], dt=DT)
     decisions = []
     for tick in range(ticks):
         obs = clear_observation(1, tick)
@@ -94,7 +94,7 @@ def test_stage_that_clears_late_has_no_productive_time_until_clear():
 
 def test_walls_never_start_a_stage():
     config = RobotConfig()
-    robot = RobotBatch(config, GEOMETRY, [1], [0])
+    robot = RobotBatch(config, GEOMETRY, [1], [0], dt=DT)
     for tick in range(30):
         obs = sense(clear_observation(1, tick), 0, 0, 0.01, kind=2)
         robot.act(obs)
@@ -142,7 +142,7 @@ def test_tables_change_while_learning_and_not_in_evaluation(method):
     learned = {k: v.copy() for k, v in robot.learner_arrays().items()}
     assert any(np.any(v != 0) & np.all(np.isfinite(v)) for v in learned.values())
 
-    frozen = RobotBatch(robot.config, GEOMETRY, [1], [0], learning=False)
+    frozen = RobotBatch(robot.config, GEOMETRY, [1], [0], learning=False, dt=DT)
     for name, arr in frozen.learner_arrays().items():
         arr[...] = learned[name]
     for tick in range(400):

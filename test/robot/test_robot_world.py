@@ -27,7 +27,11 @@ def methods_side_by_side(arena: str, ticks: int, seed: int = 1):
     seeds = [seed + w for w in range(len(VARIANTS))]
     robots = [
         RobotBatch.for_worlds(
-            with_overrides(RobotConfig(), {"method.name": m, **over}), geometry, [s], ROBOTS
+            with_overrides(RobotConfig(), {"method.name": m, **over}),
+            geometry,
+            [s],
+            ROBOTS,
+            dt=world_config.dt,
         )
         for (m, over), s in zip(VARIANTS, seeds, strict=True)
     ]
@@ -82,12 +86,14 @@ def test_save_load_continue_in_the_world_gives_the_same_future(tmp_path):
     geometry = ArenaGeometry.from_arena(world_config.arena)
     config = RobotConfig()
     worlds = [WorldBatch(world_config, ROBOTS, 1) for _ in range(2)]
-    robots = [RobotBatch.for_worlds(config, geometry, [3], ROBOTS) for _ in range(2)]
+    robots = [
+        RobotBatch.for_worlds(config, geometry, [3], ROBOTS, dt=world_config.dt) for _ in range(2)
+    ]
     obs = [w.reset(seeds=[3])[0] for w in worlds]
     for _ in range(700):
         obs = [w.step(r.act(o))[0] for w, r, o in zip(worlds, robots, obs, strict=True)]
     robots[1].save(tmp_path / "run.npz")
-    robots[1] = RobotBatch.for_worlds(config, geometry, [3], ROBOTS)
+    robots[1] = RobotBatch.for_worlds(config, geometry, [3], ROBOTS, dt=world_config.dt)
     robots[1].load(tmp_path / "run.npz")
     for _ in range(700):
         obs = [w.step(r.act(o))[0] for w, r, o in zip(worlds, robots, obs, strict=True)]

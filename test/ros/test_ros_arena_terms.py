@@ -1,4 +1,5 @@
-"""One key per quantity (issue 14): the robot's dt and arena come from the arena's announcement.
+"""One key per quantity (issues 14, 26): the robot's dt, arena and robot ids come from the arena's
+announcement.
 
 No DDS: the announcement is built here as the arena builds it
 (`sim_world.ros.handshake`: the world settings as JSON).
@@ -19,9 +20,10 @@ from swarm_rl.robot import ArenaGeometry, RobotBatch
 from swarm_rl.ros.announcer import arena_terms
 
 
-def _announcement(world) -> Announce:
+def _announcement(world, robots: int = 6) -> Announce:
     settings = json.dumps(world.model_dump(mode="json"))  # as the arena sends it
-    return Announce(role=Announce.ROLE_ARENA, run=5, node="/arena", settings=settings)
+    return Announce(role=Announce.ROLE_ARENA, run=5, node="/arena", settings=settings,
+                    robot_ids=list(range(robots)))  # fmt: skip
 
 
 @pytest.mark.parametrize("arena", ["arena1", "arena2", "arena3"])
@@ -53,27 +55,33 @@ def test_an_announcement_without_the_terms_is_a_clear_error(settings: str) -> No
         arena_terms(msg)
 
 
-def test_a_dt_other_than_the_control_period_is_named() -> None:
-    world = load_world_config(None, "arena1")
-    terms = arena_terms(_announcement(with_overrides(world, {"dt": 0.05})))
-    assert terms.period_error(0.05) == ""
-    assert terms.period_error(0.1) == (
-        "its world.dt is 0.05 s, this robot's robot.foraging.control_period 0.1 s: "
-        "they must be equal"
-    )
+def test_a_robot_the_arena_does_not_run_is_named() -> None:
+    terms = arena_terms(_announcement(load_world_config(None, "arena1"), robots=2))
+    assert terms.robots == (0, 1)
+    assert terms.robot_error(1) == ""
+    assert terms.robot_error(4) == "it runs robots 0-1, not robot 4"
 
 
 def test_a_robot_told_its_arena_later_acts_as_one_built_with_it() -> None:
-    world_config, config = load_world_config(None, "arena2"), load_robot_config()
-    geometry = arena_terms(_announcement(world_config)).geometry
+    # at another tick than world.yaml's: the robot's tick counts follow the arena's dt
+    world_config = with_overrides(load_world_config(None, "arena2"), {"dt": 0.05})
+    config = load_robot_config()
+    terms = arena_terms(_announcement(world_config))
+    geometry = terms.geometry
     seeds, ids = [4] * 6, list(range(6))
-    known = RobotBatch(config, ArenaGeometry.from_arena(world_config.arena), seeds, ids)
-    told = RobotBatch(config, None, seeds, ids)
+    known = RobotBatch(
+        config, ArenaGeometry.from_arena(world_config.arena), seeds, ids, dt=world_config.dt
+    )
+    told = RobotBatch(config, None, seeds, ids, dt=None)
     world = World(world_config, 6)
     observation, _ = world.reset(seed=4)
     with pytest.raises(ValueError, match="the arena geometry is not known yet"):
         told.act(observation)
     told.geometry = geometry
+    with pytest.raises(ValueError, match="the world's dt is not known yet"):
+        told.act(observation)
+    told.dt = terms.dt
+    assert told.dt == known.dt == 0.05 and told._action_ticks == known._action_ticks == 30
     for _ in range(300):
         command, again = known.act(observation), told.act(observation)
         for name in ("linear", "angular", "led"):

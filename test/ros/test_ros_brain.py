@@ -62,7 +62,7 @@ def _command(nodes: list[Node]) -> Command:
 
 def test_a_brain_of_one_acts_at_once_as_the_robot_core_does() -> None:
     brain, (node,) = _brain([0])
-    core = RobotBatch(load_robot_config(), TERMS.geometry, [SEED], [0])
+    core = RobotBatch(load_robot_config(), TERMS.geometry, [SEED], [0], dt=TERMS.dt)
     world = World(WORLD, 1)
     observation, _ = world.reset(seed=SEED)
     for tick in range(200):

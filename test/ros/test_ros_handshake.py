@@ -5,7 +5,6 @@ from __future__ import annotations
 import itertools
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -178,22 +177,18 @@ def test_surviving_controllers_rejoin_a_restarted_arena(group: Group, tmp_path: 
         assert "the arena restarted" in (tmp_path / f"{name}.log").read_text()
 
 
-def test_a_controller_refuses_an_arena_of_another_dt(group: Group, tmp_path: Path) -> None:
+def test_the_arenas_dt_reaches_every_robot(group: Group, tmp_path: Path) -> None:
     # One key per quantity: the dt is the arena's (world.dt, in its announcement);
-    # a robot whose control period differs says so in one line and exits 2.
+    # -p world.dt on the arena alone runs every robot on that tick (issue 26).
     group.start("hosted", _argv(CONTROLLER, "--robots", "0-1"))
     group.start("arena", _argv(
-        ARENA, "--robots", "2", "--duration", "2",
-        "--ros-args", "-p", "world.dt:=0.05", "-p", "arena.startup_timeout:=15.0",
+        ARENA, "--robots", "2", "--duration", "2", "--summary", str(tmp_path / "a.json"),
+        "--ros-args", "-p", "world.dt:=0.05",
     ))  # fmt: skip
-    assert group.wait("hosted", timeout=120) == 2
-    log = (tmp_path / "hosted.log").read_text()
-    # the first of its robots to hear the arena stops the process
-    refusals = re.findall(r"ERROR: controller: robot [01]: the arena /arena: its world.dt is "
-                          r"0.05 s, this robot's robot.foraging.control_period 0.1 s: they "
-                          r"must be equal\n", log)  # fmt: skip
-    assert refusals and "Traceback" not in log, log
-    assert group.wait("arena", timeout=120) == 2  # no controller announced itself for it
+    assert group.wait("arena", timeout=120) == 0, (tmp_path / "arena.log").read_text()
+    summary = json.loads((tmp_path / "a.json").read_text())
+    assert summary["ticks"] == 40 and summary["absent"] == [], summary
+    assert summary["faults"] == {}, summary
 
 
 def test_a_controller_refuses_an_arena_without_its_robot(group: Group, tmp_path: Path) -> None:

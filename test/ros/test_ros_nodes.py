@@ -139,16 +139,18 @@ def test_controllers_take_dt_and_arena_from_the_arenas_announcement(ros_args) ->
     try:
         assert single.dt is None and single.brain.batch.geometry is None
         for node in [single, *hosted]:
-            assert node.new_run(0, msg) is True and node.dt == 0.1
+            assert node.new_run(0, msg) is True and node.dt == world.dt
         shared = hosted[0].brain
         assert hosted[1].brain is shared and shared.ids == [0, 1] and single.brain.ids == [2]
         for brain in (single.brain.batch, shared.batch):
             assert brain.geometry.base_centres.tolist() == [[0.3, 0.3], [0.9, 0.9]]
             assert brain.geometry.base_radii.tolist() == [0.1, 0.2]
-        assert shared.dt == 0.1
+        assert shared.dt == shared.batch.dt == world.dt
+        # a restarted arena at another tick: the robots take its dt (no robot setting holds one)
         other = configio.with_overrides(world, {"dt": 0.05})
         msg.run, msg.settings = 10, json.dumps(other.model_dump(mode="json"))
-        assert single.new_run(9, msg) is False and "its world.dt is 0.05 s" in single.refusal
+        assert single.new_run(9, msg) is True and single.refusal == ""
+        assert single.dt == single.brain.dt == single.brain.batch.dt == 0.05
         # the arena's robots are the announcement's: robot 2 is not among 0-1
         msg.run, msg.robot_ids = 11, [0, 1]
         assert single.new_run(10, msg) is False
