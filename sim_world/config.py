@@ -165,7 +165,8 @@ class WorldSettings(Config):
     """Settings shared by every arena (the ``world`` section of the file)."""
 
     dt: Annotated[float, Field(gt=0, le=10)] = 0.1
-    """Control period, s (10 Hz)."""
+    """The world's tick, s (10 Hz): the one key of the control period; the robots are
+    given it (in ROS by the arena's announcement), they hold no copy."""
     body_scale: BodyScale = 1.0
     """Scales the robot's body (radius robot.radius * body_scale) and its sensors'
     physical reach together; readings are reported divided by it, so they read
@@ -185,24 +186,12 @@ class WorldFile(Config):
     arenas: dict[str, ArenaConfig]
 
 
-class WorldConfig(Config):
-    """Everything a world needs: the shared settings and one arena."""
+class WorldConfig(WorldSettings):
+    """Everything a world needs: the shared settings (`WorldSettings`) and one arena."""
 
     name: str
     """The arena's name, e.g. ``arena1``."""
     arena: ArenaConfig
-    dt: Annotated[float, Field(gt=0, le=10)] = 0.1
-    """Control period, s."""
-    body_scale: BodyScale = 1.0
-    """Scales the robot's body (radius robot.radius * body_scale) and its sensors'
-    physical reach together; readings are reported divided by it, so they read
-    like a Krembot's. 2.6165 is the ARGoS Krembot plugin's foot-bot body."""
-    start_clearance: NonNegative = 0.005
-    """Minimum gap between robots' bodies, and to walls, at the start, m."""
-    physics: PhysicsConfig = PhysicsConfig()
-    robot: BodyConfig = BodyConfig()
-    sensor: SensorConfig = SensorConfig()
-    pucks: PucksConfig = PucksConfig()
 
     @property
     def body_radius(self) -> float:

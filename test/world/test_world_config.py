@@ -200,3 +200,15 @@ def test_the_compiled_command_check_clamps_as_the_general_one():
     assert fast[1].min() == -config.robot.max_angular
     as_ints = batch._check(Command(np.zeros(64, np.float32), np.zeros(64), led.astype(np.int64)))
     assert as_ints[2].dtype == np.uint8 and np.array_equal(as_ints[2], led)
+
+
+def test_a_world_config_is_the_shared_settings_and_one_arena():
+    # issue 26: WorldConfig extends WorldSettings, whose fields are declared once
+    from sim_world.config import WorldConfig, WorldFile, WorldSettings, default_config_path
+    from swarm_contracts.configio import load
+
+    assert issubclass(WorldConfig, WorldSettings)
+    assert set(WorldConfig.model_fields) == set(WorldSettings.model_fields) | {"name", "arena"}
+    config = load_world_config(None, "arena2")
+    shared = {key: getattr(config, key) for key in WorldSettings.model_fields}
+    assert WorldSettings(**shared) == load(WorldFile, default_config_path()).world
