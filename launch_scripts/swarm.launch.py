@@ -6,7 +6,9 @@
 Every option of the launcher is a launch argument of the same name (dashes
 as underscores; the flags ``--hosted``, ``--no-record``, ``--no-standard``,
 ``--quiet`` are ``hosted:=true``, ``record:=false``, ``standard:=false``,
-``quiet:=true``), plus ``params_file:=FILE``, a ROS parameters file handed
+``quiet:=true``): both are made from one list,
+`swarm_rl.ros.launch_options.OPTIONS`, as are the controllers' flags
+(`controller_flags`). Plus ``params_file:=FILE``, a ROS parameters file handed
 to every node (``world.*``, ``arena.*``, ``robot.*``, ``controller.*``
 keys). ``out`` defaults to a new ``runs/launch-YYYYmmdd-HHMMSS`` (created at
 launch time): the bag goes to ``<out>/bag``, the arena's counters to
@@ -32,28 +34,11 @@ from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-ARGUMENTS = {  # name: (default, description); the launcher's options and defaults
-    "robots": ("16", "number of robots"),
-    "method": ("modular", "collision-avoidance method (robot.method.name)"),
-    "reward": ("", "reward: delta, omega or ei ('' = robot.yaml's)"),
-    "arithmetic": ("", "modular learner: float or fixed ('' = robot.yaml's)"),
-    "arena": ("arena1", "arena name in world.yaml"),
-    "seed": ("0", "root seed"),
-    "duration": ("180", "simulated seconds"),
-    "out": ("", "run directory ('' = runs/launch-<date>-<time>)"),
-    "mode": ("lockstep", "lockstep or realtime"),
-    "learning": ("on", "on or off"),
-    "hosted": ("false", "true: all robots in one controller process"),
-    "per_process": ("1", "robots per controller process (when not hosted)"),
-    "policy_in": ("", "learner state per robot to load, {robot} = id"),
-    "policy_out": ("", "learner state per robot to save, {robot} = id"),
-    "record": ("true", "false: no recorder (the launcher's --no-record)"),
-    "bag_time": ("sim", "bag log times: sim or receive"),
-    "standard": ("true", "false: no scan, odom, /tf, /diagnostics, cmd_vel (--no-standard)"),
-    "startup_timeout": ("120", "wall seconds without progress at start-up"),
-    "quiet": ("false", "true: the arena's log to the log file, not the screen"),
-    "params_file": ("", "ROS parameters file for every node ('' = none)"),
-}
+from swarm_rl.ros.launch_options import controller_flags, launch_arguments
+
+ARGUMENTS = launch_arguments()
+"""name -> (default, description): the launcher's options and defaults, from the one list
+(`swarm_rl.ros.launch_options.OPTIONS`)."""
 
 
 def _true(text: str) -> bool:
@@ -68,11 +53,7 @@ def _groups(robots: int, per_process: int) -> list[list[int]]:
 def _controllers(value: dict, common: list, parameters: list) -> list:
     robots = int(value["robots"])
     per = robots if _true(value["hosted"]) else int(value["per_process"])
-    args = [*common, "--method", value["method"], "--learning", value["learning"]]
-    for flag, name in (("--reward", "reward"), ("--arithmetic", "arithmetic"),
-                       ("--policy-in", "policy_in"), ("--policy-out", "policy_out")):  # fmt: skip
-        if value[name]:
-            args += [flag, value[name]]
+    args = [*common, *controller_flags(value)]
     nodes = []
     for ids in _groups(robots, per):
         if len(ids) == 1:  # one robot: its namespace gives its id, as `ros2 run` would

@@ -55,7 +55,7 @@ from sim_world.placement import PlacementError, check_fits
 from swarm_contracts.configio import ConfigError, parameter_arguments, with_overrides
 from swarm_contracts.ros import lifeline
 from swarm_rl.config import SHORTCUTS, add_robot_arguments, load_robot_config, robot_overrides
-from swarm_rl.ros import processes
+from swarm_rl.ros import launch_options, processes
 
 GRACE = 10.0  # wall seconds a node gets to stop after SIGINT
 RECORDER_LOST_STATUS = 3  # the arena's exit status when the recorder died (sim_world.ros.arena)
@@ -65,30 +65,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="python -m launch_scripts.swarm", description=__doc__.split("\n\n")[0]
     )
-    p.add_argument("--robots", type=int, default=16, help="robots (default 16)")
-    p.add_argument("--method", help="collision-avoidance method (default modular)")
-    p.add_argument("--reward", help="reward (delta, omega, ei; default: robot.yaml)")
-    p.add_argument("--arithmetic", help="modular learner: float or fixed (default: robot.yaml)")
-    p.add_argument("--arena", default="arena1", help="arena name in world.yaml")
-    p.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
-    p.add_argument("--duration", type=float, default=180.0, help="simulated seconds (180)")
-    p.add_argument("--out", type=Path, required=True, help="run directory (must be new or empty)")
-    p.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep")
-    p.add_argument("--learning", choices=("on", "off"), default="on")
-    hosting = p.add_mutually_exclusive_group()
-    hosting.add_argument("--hosted", action="store_true", help="all robots in one process")
-    hosting.add_argument("--per-process", type=int, default=1, help="robots per process (1)")
-    p.add_argument("--policy-in", help="learner state per robot to load, {robot} = id")
-    p.add_argument("--policy-out", help="learner state per robot to save, {robot} = id")
-    p.add_argument("--no-record", action="store_true", help="run without the recorder")
-    p.add_argument("--bag-time", choices=("sim", "receive"), default="sim",
-                   help="bag log times: simulated (default) or wall receive time")  # fmt: skip
-    p.add_argument("--no-standard", action="store_true",
-                   help="no scan, odom, /tf, /diagnostics, cmd_vel (standard_topics)")  # fmt: skip
-    p.add_argument("--startup-timeout", type=float, default=120.0,
-                   help="wall s without progress at start-up (120)")  # fmt: skip
-    p.add_argument("--allow-network", action="store_true", help="run DDS un-isolated")
-    p.add_argument("--quiet", action="store_true", help="do not echo the arena's log")
+    launch_options.add_to(p)  # the launch file's arguments are made from the same list
     # every robot and world setting as a flag, generated from the configuration tree
     # (as the experiment CLI's); they reach the nodes as their ROS parameters
     add_robot_arguments(p)
@@ -151,21 +128,12 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
     per = options.robots if options.hosted else options.per_process
     robot = robot_overrides(options)
     # the shortcuts' settings travel as the shortcut flags, the others as ROS parameters
-    method = robot.pop(SHORTCUTS["method"], "modular")
-    reward, arithmetic = (
-        robot.pop(SHORTCUTS["reward"], None),
-        robot.pop(SHORTCUTS["arithmetic"], None),
+    values = {flag: robot.pop(key, None) for flag, key in SHORTCUTS.items()}
+    values.update(
+        learning=options.learning, policy_in=options.policy_in, policy_out=options.policy_out
     )
     ctl = [py, processes.executable("swarm_rl", "controller"), *common]
-    ctl += ["--method", method, "--learning", options.learning]
-    for flag, value in (
-        ("--reward", reward),
-        ("--arithmetic", arithmetic),
-        ("--policy-in", options.policy_in),
-        ("--policy-out", options.policy_out),
-    ):
-        if value:
-            ctl += [flag, value]
+    ctl += launch_options.controller_flags(values)
     for ids in groups(options.robots, per):
         name = f"controller_{ids[0]}" if len(ids) == 1 else f"controller_{ids[0]}-{ids[-1]}"
         spec = str(ids[0]) if len(ids) == 1 else f"{ids[0]}-{ids[-1]}"

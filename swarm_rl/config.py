@@ -37,6 +37,7 @@ __all__ = [
     "RobotConfig",
     "UCBConfig",
     "add_robot_arguments",
+    "add_shortcut_arguments",
     "default_config_path",
     "load_robot_config",
     "robot_overrides",
@@ -258,6 +259,13 @@ def load_robot_config(path: str | Path | None = None) -> RobotConfig:
 
 SHORTCUTS = {"method": "method.name", "reward": "reward.kind", "arithmetic": "ucb.arithmetic"}
 """The named flags of the controller and the launcher -> the robot setting each sets."""
+
+
+def add_shortcut_arguments(parser: argparse.ArgumentParser) -> None:
+    """A flag per `SHORTCUTS` entry (``--method``, ...), for a program without the
+    ``--robot.KEY`` flags (the controller, whose settings are ROS parameters)."""
+    for flag, key in SHORTCUTS.items():
+        parser.add_argument(f"--{flag}", help=f"sets robot.{key} (default: robot.yaml's)")
 
 
 def add_robot_arguments(parser: argparse.ArgumentParser) -> None:

@@ -45,7 +45,12 @@ from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.ros import params, runtime, topics
 from swarm_contracts.ros.settings import ControllerNodeConfig, load_ros_config
 from swarm_rl import compiled
-from swarm_rl.config import RobotConfig, load_robot_config
+from swarm_rl.config import (
+    RobotConfig,
+    add_shortcut_arguments,
+    load_robot_config,
+    robot_overrides,
+)
 from swarm_rl.robot import ArenaGeometry
 from swarm_rl.ros.announcer import Announcer, arena_terms
 from swarm_rl.ros.brain import Brain
@@ -198,9 +203,7 @@ def _options(own: list[str]) -> Any:
     parser.add_argument("--seed", type=int, default=0, help="root seed of the run (default 0)")
     parser.add_argument("--robot-config", type=Path, help="robot.yaml (default: packaged)")
     parser.add_argument("--ros-config", type=Path, help="ros.yaml (default: packaged)")
-    parser.add_argument("--method", help="overrides robot.method.name")
-    parser.add_argument("--reward", help="overrides robot.reward.kind")
-    parser.add_argument("--arithmetic", help="overrides robot.ucb.arithmetic (float, fixed)")
+    add_shortcut_arguments(parser)  # --method, --reward, --arithmetic (config.SHORTCUTS)
     parser.add_argument("--learning", choices=("on", "off"), help="overrides controller.learning")
     parser.add_argument("--policy-in", help="learner state to load; {robot} is replaced by the id")
     parser.add_argument("--policy-out", help="learner state to save; {robot} as for --policy-in")
@@ -222,10 +225,7 @@ def _settings_for(settings: ControllerNodeConfig, options: Any, robot: int):
 
 def build(options: Any) -> list[ControllerNode]:
     """The nodes the options ask for; hosted robots share one brain unless --no-batch."""
-    config = load_robot_config(options.robot_config)
-    given = {"method.name": options.method, "reward.kind": options.reward}
-    given["ucb.arithmetic"] = getattr(options, "arithmetic", None)
-    config = with_overrides(config, {k: v for k, v in given.items() if v is not None})
+    config = with_overrides(load_robot_config(options.robot_config), robot_overrides(options))
     settings = load_ros_config(options.ros_config).controller
     hosted = parse_ids(options.robots) if options.robots else [options.robot_id]
     batch = len(hosted) > 1 and not options.no_batch
