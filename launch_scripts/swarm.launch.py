@@ -34,7 +34,7 @@ from launch.events import Shutdown
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-from swarm_rl.ros.launch_options import controller_flags, launch_arguments
+from swarm_rl.ros.launch_options import controller_flags, groups, launch_arguments
 
 ARGUMENTS = launch_arguments()
 """name -> (default, description): the launcher's options and defaults, from the one list
@@ -45,17 +45,12 @@ def _true(text: str) -> bool:
     return text.strip().lower() in ("true", "1", "yes", "on")
 
 
-def _groups(robots: int, per_process: int) -> list[list[int]]:
-    ids = list(range(robots))
-    return [ids[i : i + per_process] for i in range(0, robots, per_process)]
-
-
 def _controllers(value: dict, common: list, parameters: list) -> list:
     robots = int(value["robots"])
     per = robots if _true(value["hosted"]) else int(value["per_process"])
     args = [*common, *controller_flags(value)]
     nodes = []
-    for ids in _groups(robots, per):
+    for ids in groups(robots, per):
         if len(ids) == 1:  # one robot: its namespace gives its id, as `ros2 run` would
             nodes.append(Node(package="swarm_rl", executable="controller", name="controller",
                               namespace=f"robot_{ids[0]}", output="log", arguments=args,

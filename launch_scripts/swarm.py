@@ -103,12 +103,6 @@ def _check(parser: argparse.ArgumentParser, options: argparse.Namespace) -> None
         parser.error(f"--out {options.out}: cannot create it: {error.strerror}")
 
 
-def groups(robots: int, per_process: int) -> list[list[int]]:
-    """Robot ids split into processes of `per_process` each (the last may be smaller)."""
-    ids = list(range(robots))
-    return [ids[i : i + per_process] for i in range(0, robots, per_process)]
-
-
 def commands(options: argparse.Namespace) -> dict[str, list[str]]:
     """The command line of every process of the run, by process name."""
     py = sys.executable
@@ -134,7 +128,7 @@ def commands(options: argparse.Namespace) -> dict[str, list[str]]:
     )
     ctl = [py, processes.executable("swarm_rl", "controller"), *common]
     ctl += launch_options.controller_flags(values)
-    for ids in groups(options.robots, per):
+    for ids in launch_options.groups(options.robots, per):
         name = f"controller_{ids[0]}" if len(ids) == 1 else f"controller_{ids[0]}-{ids[-1]}"
         spec = str(ids[0]) if len(ids) == 1 else f"{ids[0]}-{ids[-1]}"
         out[name] = [*ctl, "--robots", spec]

@@ -20,7 +20,7 @@ from typing import Any
 
 from swarm_rl.config import SHORTCUTS
 
-__all__ = ["OPTIONS", "Option", "add_to", "launch_arguments"]
+__all__ = ["OPTIONS", "Option", "add_to", "controller_flags", "groups", "launch_arguments"]
 
 
 @dataclass(frozen=True)
@@ -163,6 +163,13 @@ def launch_arguments() -> dict[str, tuple[str, str]]:
         for option in OPTIONS
         if option.launch
     }
+
+
+def groups(robots: int, per_process: int) -> list[list[int]]:
+    """Robot ids split into controller processes of `per_process` each (the last may be
+    smaller)."""
+    ids = list(range(robots))
+    return [ids[i : i + per_process] for i in range(0, robots, per_process)]
 
 
 def controller_flags(values: dict[str, Any]) -> list[str]:
