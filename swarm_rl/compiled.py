@@ -301,7 +301,7 @@ class FixedPassCore(OnePassCore):
             self._fp,
             self._ip,
             self._centres,
-            fk.parameters(fixed.settings),
+            fk.parameters(fixed.settings, fixed.dt_ms),
             np.ascontiguousarray(fixed.council_rows, dtype=np.int64),
             self._foraging,
             (book.stage, book.stage_start, book.clear_tick, book.previous, book.totals),

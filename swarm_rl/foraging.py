@@ -22,7 +22,8 @@ class TickSettings:
     """The foraging and avoidance settings in the units the tick uses."""
 
     dt: float
-    """The control period, s (one tick)."""
+    """The world's tick, s (``world.dt``: from the world's configuration or the arena's
+    announcement, never a robot setting)."""
     radius: float
     """The collision radius, m: a robot this close starts a stage, a wall a turn."""
     action_ticks: int
@@ -48,11 +49,10 @@ class TickSettings:
     """The largest angular speed commanded, rad/s."""
 
     @classmethod
-    def from_config(cls, config: RobotConfig, per_sensor: bool) -> TickSettings:
-        """The settings of `config` for a method with (`per_sensor`) or without per-sensor
-        learners."""
+    def from_config(cls, config: RobotConfig, per_sensor: bool, dt: float) -> TickSettings:
+        """The settings of `config` at the world's tick `dt` (s) for a method with
+        (`per_sensor`) or without per-sensor learners."""
         fc, av = config.foraging, config.avoidance
-        dt = fc.control_period
         state = enc.STATE.code(config.method.state)
         return cls(
             dt=dt,

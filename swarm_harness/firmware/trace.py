@@ -81,7 +81,7 @@ def record(
     world = WorldBatch(world_config, robots, len(seeds))
     obs, _ = world.reset(seeds=seeds)
     batch = RobotBatch.for_worlds(
-        config, ArenaGeometry.from_arena(world_config.arena), seeds, robots
+        config, ArenaGeometry.from_arena(world_config.arena), seeds, robots, dt=world_config.dt
     )
     per_row: list[list[str]] = [[] for _ in range(batch.size)]
     n = [0] * batch.size
@@ -93,7 +93,7 @@ def record(
     for tick in steps:
         batch.learning = tick < learning_ticks
         obs, _ = world.step(batch.act(obs))
-        _append(batch.decisions, per_row, n, config.foraging.control_period)
+        _append(batch.decisions, per_row, n, world_config.dt)
     settings = FixedModular(config, 1).settings
     lines = [
         "# fixed-point modular learner trace (docs/model.md, Trace files): "

@@ -341,12 +341,12 @@ def fixed_tick(
     return m
 
 
-def parameters(settings: Settings) -> np.ndarray:
-    """The kernel's integer parameters `qp` (Q_*) from the quantised configuration."""
+def parameters(settings: Settings, dt_ms: int) -> np.ndarray:
+    """The kernel's integer parameters `qp` (Q_*) from the quantised configuration and the
+    world's tick in whole ms (`FixedModular.dt_ms`)."""
     s = settings
-    reward, bonus_scale, credit, clear_vote = s.codes()
     values = (s.rate_q, s.exploration_q, s.alpha_q, s.beta_q)
-    return np.array((*values, reward, bonus_scale, credit, clear_vote, s.dt_ms), dtype=np.int64)
+    return np.array((*values, *s.codes(), dt_ms), dtype=np.int64)
 
 
 def warm_up() -> None:

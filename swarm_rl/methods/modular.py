@@ -75,6 +75,11 @@ class ModularMethod(Method):
         self.per_time = not rewards.is_rate(config.reward)
         self.credit = encodings.CREDIT.code(cc.credit)
 
+    def set_dt(self, dt: float) -> None:
+        super().set_dt(dt)
+        if self.fixed is not None:  # its durations are whole ms
+            self.fixed.set_dt(dt)
+
     def learner_arrays(self) -> dict[str, np.ndarray]:
         return self.learner.arrays()
 
