@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Run the test suite: lint, then pytest inside a private network namespace
-# that holds only loopback, so DDS traffic of the ROS tests never reaches a
+# that holds only loopback (and a private /dev/shm), so DDS traffic of the ROS tests never reaches a
 # network interface. Needs root (or unprivileged user namespaces).
 #   tools/test.sh            the default suite (fast; excludes @slow)
 #   tools/test.sh --all      everything, slow tests included (what CI runs)
@@ -24,13 +24,17 @@ if [[ ${1:-} == --all ]]; then
 fi
 args+=("$@")
 
+# A private /dev/shm too (a mount namespace of its own): Fast DDS keeps its
+# shared-memory segments and their lock files there, and another run's on the
+# same machine made ROS tests flaky (seen while two suites ran side by side).
 in_namespace() {
     local cmd
     printf -v cmd '%q ' "$@"
+    local inner="mount -t tmpfs -o size=2g tmpfs /dev/shm && ip link set lo up && exec $cmd"
     if [[ $(id -u) -eq 0 ]]; then
-        unshare --net bash -c "ip link set lo up && exec $cmd"
+        unshare --net --mount bash -c "$inner"
     else
-        unshare --user --map-root-user --net bash -c "ip link set lo up && exec $cmd"
+        unshare --user --map-root-user --net --mount bash -c "$inner"
     fi
 }
 in_namespace "$venv/bin/python" -m pytest "${args[@]}"

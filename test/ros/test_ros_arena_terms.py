@@ -81,7 +81,10 @@ def test_a_robot_told_its_arena_later_acts_as_one_built_with_it() -> None:
     with pytest.raises(ValueError, match="the world's dt is not known yet"):
         told.act(observation)
     told.dt = terms.dt
-    assert told.dt == known.dt == 0.05 and told._action_ticks == known._action_ticks == 30
+    assert (
+        told.dt == known.dt == 0.05
+        and told.settings.action_ticks == known.settings.action_ticks == 30
+    )
     for _ in range(300):
         command, again = known.act(observation), told.act(observation)
         for name in ("linear", "angular", "led"):

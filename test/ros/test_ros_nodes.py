@@ -35,7 +35,7 @@ def test_executable_resolves_through_the_ament_index(package: str, name: str) ->
 
     path = Path(executable(package, name))
     assert path == Path(get_package_prefix(package)) / "lib" / package / name
-    assert path.read_text().startswith("#!/usr/bin/env python3\n")
+    assert path.read_text().startswith(f"#!{sys.executable}\n")  # the venv's, as installed
     assert "--ros-args" in _run([str(path), "--help"]).stdout
 
 
