@@ -28,6 +28,12 @@ Prints, with the command line and the machine:
 
 Parts 1-5 run the core `--core` picks (auto: compiled where the method has it).
 
+``--backend argos`` runs part 4 only, side by side for N = 4, 16, 36: the pymunk
+world, then ARGoS (world.backend: argos) at its default 10 dynamics2d
+iterations and at 3, each ARGoS case in a child process of its own (ARGoS
+loads one experiment per process). ``--counts`` and ``--substeps`` pick part
+4's robot counts and the world's physics.substeps.
+
 Usage: python bench/bench_robot.py [--method modular] [--worlds 20] [--ticks 3000]
        [--core auto|compiled|python] [--scaling-only | --arithmetic-only | --cores-only]
 """
@@ -47,7 +53,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from machine_info import describe
 
-from sim_world import WorldBatch, load_world_config
+from sim_world import load_world_config
+from sim_world.backend import make_world_batch
 from swarm_contracts.configio import with_overrides
 from swarm_rl.config import RobotConfig
 from swarm_rl.robot import ArenaGeometry, RobotBatch
@@ -56,6 +63,7 @@ from swarm_rl.testing import select_rows
 ROBOTS = 36
 CORE = "auto"  # --core
 TWELVE_HOURS = 12 * 3600 * 10  # ticks at 10 Hz
+WORLD: dict = {}  # world settings from --backend and --substeps
 
 
 def setup(
@@ -66,21 +74,24 @@ def setup(
     robots: int = ROBOTS,
     settings: dict | None = None,
 ):
-    world_config = load_world_config(arena=arena)
+    world_config = with_overrides(load_world_config(arena=arena), WORLD, "command line")
     geometry = ArenaGeometry.from_arena(world_config.arena)
     config = with_overrides(RobotConfig(), {"method.name": method, **(settings or {})})
-    world = WorldBatch(world_config, robots, worlds)
+    world = make_world_batch(world_config, robots, worlds)
     seeds = list(range(worlds))
     obs, _ = world.reset(seeds=seeds)
     batch = RobotBatch.for_worlds(config, geometry, seeds, robots, learning=learning, core=CORE)
     return world, batch, obs, config, geometry, seeds
 
 
-def scaling(method: str, arena: str, ticks: int, counts=(1, 4, 16, 36)) -> None:
+def scaling(
+    method: str, arena: str, ticks: int, counts=(1, 4, 16, 36), header: bool = True
+) -> None:
     """Part 4 (module docstring)."""
-    print(f"scaling, {method}, 1 world, {ticks} ticks (CPU time):")
-    print("     N  world+robots us/tick  world us/tick  robots us/tick  robot share of world tick"
-          "  robot-steps/s world+robots / world")  # fmt: skip
+    if header:
+        print(f"scaling, {method}, 1 world, {ticks} ticks (CPU time):")
+        print("     N  world+robots us/tick  world us/tick  robots us/tick  robot share of world "
+              "tick  robot-steps/s world+robots / world")  # fmt: skip
     totals = []
     for n in counts:
         world, robots, obs, *_ = setup(method, arena, 1, robots=n)
@@ -110,8 +121,33 @@ def scaling(method: str, arena: str, ticks: int, counts=(1, 4, 16, 36)) -> None:
             f"{robot_cpu / ticks * 1e6:14.0f}  {robot_cpu / alone:25.0%}"
             f"  {n * ticks / both:,.0f} / {n * ticks / alone:,.0f} = {alone / both:.2f}"
         )
-    slope, intercept = np.polyfit(np.array(counts, dtype=float), np.array(totals), 1)
-    print(f"world + robots per tick: {intercept:.0f} us fixed + {slope:.1f} us per robot (fit)")
+    if len(counts) > 1:
+        slope, intercept = np.polyfit(np.array(counts, dtype=float), np.array(totals), 1)
+        print(f"world + robots per tick: {intercept:.0f} us fixed + {slope:.1f} us per robot")
+
+
+def side_by_side(opts) -> int:
+    """--backend argos: part 4 for N = 4, 16, 36 on pymunk, ARGoS at 10 and at 3 iterations."""
+    import subprocess
+
+    print(f"world + robots ({opts.method}, learning) and the world alone, 1 world, "
+          f"{opts.ticks} ticks (CPU time), pymunk against ARGoS:")  # fmt: skip
+    print("     N  world+robots us/tick  world us/tick  robots us/tick  robot share of world "
+          "tick  robot-steps/s world+robots / world")  # fmt: skip
+    for n in (4, 16, 36):
+        print(f"-- pymunk (substeps {load_world_config().physics.substeps})", flush=True)
+        scaling(opts.method, opts.arena, opts.ticks, (n,), header=False)
+        for iterations in (10, 3):
+            print(f"-- ARGoS ({iterations} iterations)", flush=True)
+            command = [sys.executable, __file__, "--child", "--backend", "argos",
+                       "--substeps", str(iterations), "--counts", str(n), "--method",
+                       opts.method, "--arena", opts.arena, "--ticks", str(opts.ticks)]  # fmt: skip
+            child = subprocess.run(command, capture_output=True, text=True, check=False)
+            if child.returncode != 0:
+                print(child.stderr.strip().splitlines()[-1], file=sys.stderr)
+                return 1
+            print(child.stdout.strip(), flush=True)
+    return 0
 
 
 def run(world, robots, obs, ticks: int) -> tuple[float, float, float]:
@@ -284,10 +320,24 @@ def main(args: list[str] | None = None) -> int:
     parser.add_argument("--twelve-hours-only", action="store_true",
                         help="only part 3, in full (as --full-12h)")  # fmt: skip
     parser.add_argument("--core", default="auto", choices=("auto", "compiled", "python"))
+    parser.add_argument("--backend", choices=("pymunk", "argos"), default="pymunk",
+                        help="argos: part 4, pymunk and ARGoS side by side")  # fmt: skip
+    parser.add_argument("--substeps", type=int, help="the world's physics.substeps")
+    parser.add_argument("--counts", help="part 4's robot counts, e.g. 4,16,36")
+    parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     opts = parser.parse_args(args)
     global CORE
     CORE = opts.core
+    if opts.substeps is not None:
+        WORLD["physics.substeps"] = opts.substeps
+    counts = tuple(int(n) for n in opts.counts.split(",")) if opts.counts else (1, 4, 16, 36)
+    if opts.child:  # one ARGoS case of side_by_side
+        WORLD["backend"] = opts.backend
+        scaling(opts.method, opts.arena, opts.ticks, counts, header=False)
+        return 0
     print(describe())
+    if opts.backend == "argos":
+        return side_by_side(opts)
     print(f"robot core (parts 1-5): {opts.core}")
     if opts.cores_only:
         cores(opts.method, opts.arena, opts.worlds, opts.ticks)

@@ -12,6 +12,13 @@ the median are printed, with the machine, the load and the command line.
 ``--readings`` runs the 1 x 36 and 20 x 36 cases side by side for the default
 world and each world reading (docs/model.md, "World readings"), with the tick's
 cost relative to the default.
+
+``--backend argos`` runs one world of N = 4, 16, 36 robots side by side on
+the pymunk world (its substeps) and on ARGoS (world.backend: argos) at its
+default 10 dynamics2d iterations and at 3, with each tick's cost relative to
+pymunk's; each ARGoS case runs in a child process of its own (ARGoS loads one
+experiment per process), in-process there. ``--robots N`` runs only the
+one-world case of N robots.
 """
 
 from __future__ import annotations
@@ -29,7 +36,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))  # this checkout
 
 from machine_info import describe
 
-from sim_world import Command, WorldBatch, load_world_config
+from sim_world import Command, load_world_config
+from sim_world.backend import make_world_batch
 from sim_world.physics import Arena
 from sim_world.placement import start_poses
 from swarm_contracts.configio import with_overrides
@@ -51,7 +59,7 @@ READINGS = [
 
 def run_case(config, robots: int, worlds: int, ticks: int, seed: int) -> tuple[float, float]:
     """Wall and CPU seconds for `ticks` ticks of `worlds` worlds of `robots` robots."""
-    batch = WorldBatch(config, robots, worlds)
+    batch = make_world_batch(config, robots, worlds)
     batch.reset(seeds=[seed + w for w in range(worlds)])
     rows = robots * worlds
     rng = np.random.default_rng(seed)
@@ -84,6 +92,14 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="each world reading against the previous world, side by side",
     )
+    parser.add_argument(
+        "--backend",
+        choices=("pymunk", "argos"),
+        default="pymunk",
+        help="argos: pymunk and ARGoS side by side (module docstring)",
+    )
+    parser.add_argument("--robots", type=int, help="only the one-world case of N robots")
+    parser.add_argument("--row-only", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if min(args.ticks, args.batch_ticks, args.repeats) < 1:
         parser.error("--ticks, --batch-ticks and --repeats must be positive")
@@ -91,6 +107,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.substeps is not None:
         config = with_overrides(config, {"physics.substeps": args.substeps}, "--substeps")
     batched = with_overrides(config, {"physics.threads": args.threads}, "--threads")
+    if args.row_only:  # a child of compare_backends: one case of the --backend world
+        case = with_overrides(config, {"backend": args.backend}, "--backend")
+        print(_row(case, 1, args.robots, args.ticks, args)[0], flush=True)
+        return 0
     print(describe())
     try:
         head = subprocess.run(["uptime"], capture_output=True, text=True, check=False)
@@ -108,7 +128,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     if args.readings:
         return compare_readings(config, batched, args)
+    if args.backend == "argos":
+        return compare_backends(config, args)
     cases = [(1, n, args.ticks) for n in (4, 16, 36, 100)] + [(20, 36, args.batch_ticks)]
+    if args.robots is not None:
+        cases = [(1, args.robots, args.ticks)]
     for worlds, robots, ticks in cases:
         case = batched if worlds > 1 else config
         print(_row(case, worlds, robots, ticks, args)[0], flush=True)
@@ -152,6 +176,26 @@ def compare_readings(config, batched, args) -> int:
             row, tick = _row(case, worlds, 36, ticks, args, defaults.get(worlds))
             defaults.setdefault(worlds, tick)
             print(row, flush=True)
+    return 0
+
+
+def compare_backends(config, args) -> int:
+    """One world of 4, 16, 36 robots: pymunk, then ARGoS at 10 and 3 iterations (children)."""
+    for robots in (4, 16, 36):
+        print(f"-- {robots} robots: pymunk (substeps {config.physics.substeps}), "
+              "ARGoS (10 iterations), ARGoS (3 iterations)", flush=True)  # fmt: skip
+        row, _ = _row(config, 1, robots, args.ticks, args)
+        print(row, flush=True)
+        for iterations in (10, 3):
+            command = [sys.executable, __file__, "--row-only", "--backend", "argos",
+                       "--robots", str(robots), "--substeps", str(iterations),
+                       "--arena", args.arena, "--ticks", str(args.ticks),
+                       "--repeats", str(args.repeats), "--seed", str(args.seed)]  # fmt: skip
+            child = subprocess.run(command, capture_output=True, text=True, check=False)
+            if child.returncode != 0:
+                print(child.stderr.strip().splitlines()[-1], file=sys.stderr)
+                return 1
+            print(child.stdout.strip(), flush=True)
     return 0
 
 

@@ -21,7 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sim_world import World, load_world_config
+from sim_world import load_world_config
+from sim_world.backend import make_world
 from swarm_contracts.configio import with_overrides
 from swarm_rl.config import load_robot_config
 from swarm_rl.robot import ArenaGeometry, RobotBatch
@@ -61,7 +62,7 @@ def run(
     if arithmetic:
         settings["ucb.arithmetic"] = arithmetic
     robot_config = with_overrides(load_robot_config(), settings)
-    world = World(config, robots)
+    world = make_world(config, robots)
     observation, _ = world.reset(seed=seed)
     brain = RobotBatch(
         robot_config, ArenaGeometry.from_arena(config.arena), [seed] * robots,

@@ -159,6 +159,7 @@ class PucksConfig(Config):
 
 
 BodyScale = Annotated[float, Field(ge=0.25, le=4.0)]
+Backend = Literal["pymunk", "argos"]
 
 
 class WorldSettings(Config):
@@ -166,6 +167,10 @@ class WorldSettings(Config):
 
     dt: Annotated[float, Field(gt=0, le=10)] = 0.1
     """Control period, s (10 Hz)."""
+    backend: Backend = "pymunk"
+    """The simulator behind the World contract: ``pymunk`` (sim_world.world) or
+    ``argos``, ARGoS3 with the Krembot plugin (sim_world/argos; needs
+    tools/argos.sh; physics.substeps is its dynamics2d iterations per tick)."""
     body_scale: BodyScale = 1.0
     """Scales the robot's body (radius robot.radius * body_scale) and its sensors'
     physical reach together; readings are reported divided by it, so they read
@@ -193,6 +198,8 @@ class WorldConfig(Config):
     arena: ArenaConfig
     dt: Annotated[float, Field(gt=0, le=10)] = 0.1
     """Control period, s."""
+    backend: Backend = "pymunk"
+    """The simulator: ``pymunk`` or ``argos`` (see WorldSettings.backend)."""
     body_scale: BodyScale = 1.0
     """Scales the robot's body (radius robot.radius * body_scale) and its sensors'
     physical reach together; readings are reported divided by it, so they read

@@ -15,12 +15,13 @@ import argparse
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from sim_world.backend import make_world
 from sim_world.config import WorldConfig, load_world_config
 from sim_world.placement import PlacementError
-from sim_world.world import World
 from swarm_contracts.configio import ConfigError
 from swarm_contracts.types import KIND_ROBOT, Command, Observation
 
@@ -30,7 +31,7 @@ _SECTOR_COLOURS = {KIND_ROBOT: "tab:red"}
 _WALL_COLOUR = "0.55"
 
 
-def _walk(world: World, observation: Observation, ticks: int, seed: int) -> Observation:
+def _walk(world: Any, observation: Observation, ticks: int, seed: int) -> Observation:
     config = world.config
     rng = np.random.default_rng(seed)
     n = world.robots
@@ -113,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("--robots must be >= 1, --ticks and --seed >= 0")
     try:
         config = load_world_config(args.config, args.arena)
-        world = World(config, args.robots)
+        world = make_world(config, args.robots)
         observation, _ = world.reset(seed=args.seed)
         observation = _walk(world, observation, args.ticks, args.seed)
     except (ConfigError, PlacementError) as error:

@@ -1,5 +1,8 @@
 """Shared test set-up.
 
+Tests marked `argos` need the argos backend's compiled extension: where it is
+not built (CI: no ARGoS source) they are skipped, with the reason printed.
+
 Tests marked `ros` start DDS participants. DDS must never reach the machine's
 network interfaces, so they run only inside a private network namespace that
 holds nothing but loopback (tools/test.sh starts pytest in one). Outside one,
@@ -27,6 +30,13 @@ def network_isolated() -> bool:
 
 
 def pytest_runtest_setup(item: pytest.Item) -> None:
+    if item.get_closest_marker("argos"):
+        from sim_world.argos import native
+
+        if not native.available():
+            pytest.skip(
+                f"needs the ARGoS extension, not built in {native.prefix()} (tools/argos.sh)"
+            )
     if item.get_closest_marker("ros") and not network_isolated():
         pytest.fail(
             "this test starts DDS participants and must run in a network namespace "

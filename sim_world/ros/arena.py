@@ -190,9 +190,9 @@ def _ranges(ids: list[int]) -> str:
 
 def build_world(config: WorldConfig, robots: int) -> Any:
     """The world core for `robots` robots (the one place the node touches its constructor)."""
-    from sim_world import World
+    from sim_world.backend import make_world
 
-    return World(config, robots)
+    return make_world(config, robots)
 
 
 def main(args: list[str] | None = None) -> None:

@@ -162,14 +162,14 @@ class ForagingStageEnv(ParallelEnv):
     def reset(
         self, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[dict[str, np.ndarray], dict[str, dict[str, Any]]]:
-        from sim_world import World
+        from sim_world.backend import make_world
         from swarm_rl.robot import ArenaGeometry, RobotBatch
 
         self._stop_worker()
         self._seed = (
             int(seed) if seed is not None else (0 if self._seed is None else self._seed + 1)
         )
-        self.world = World(self.world_config, self.robots)
+        self.world = make_world(self.world_config, self.robots)
         obs, _ = self.world.reset(seed=self._seed)
         geometry = ArenaGeometry.from_arena(self.world_config.arena)
         self.robot_batch = RobotBatch.for_worlds(

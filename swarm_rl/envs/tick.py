@@ -125,12 +125,12 @@ class ForagingParallelEnv(ParallelEnv):
         max_cycles: int = 3000,
         world_config: WorldConfig | None = None,
     ) -> None:
-        from sim_world import World  # the compiled kernels load here, not on import
+        from sim_world.backend import make_world  # the compiled kernels load here
 
         _check(robots, max_cycles)
         self.config = _config(arena, world_config)
         self.max_cycles = max_cycles
-        self.world = World(self.config, robots)
+        self.world = make_world(self.config, robots)
         self.possible_agents = [f"robot_{i}" for i in range(robots)]
         self.agents: list[str] = []
         self._observation_space, self._action_space = _spaces(self.config)
@@ -197,14 +197,14 @@ class ForagingVectorEnv(gymnasium.vector.VectorEnv):
         max_cycles: int = 3000,
         world_config: WorldConfig | None = None,
     ) -> None:
-        from sim_world import WorldBatch
+        from sim_world.backend import make_world_batch
 
         _check(robots, max_cycles)
         if not isinstance(num_envs, int) or num_envs < 1:
             raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}")
         self.config = _config(arena, world_config)
         self.num_envs, self.robots, self.max_cycles = num_envs, robots, max_cycles
-        self.batch = WorldBatch(self.config, robots, num_envs)
+        self.batch = make_world_batch(self.config, robots, num_envs)
         one_obs, one_act = _spaces(self.config)
         self._robot_action = one_act
         self.single_observation_space = spaces.Box(

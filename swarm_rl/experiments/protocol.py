@@ -41,6 +41,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from sim_world.backend import make_world_batch
 from sim_world.config import WorldConfig, load_world_config
 from sim_world.world import WorldBatch
 from swarm_contracts.configio import ConfigError, with_overrides
@@ -237,7 +238,7 @@ def run_task(
         raise ValueError("a task's runs must share arena, robot count, world and phases")
     started = time.perf_counter()
     wcfg = world_config(first)
-    world = WorldBatch(wcfg, first.robots, len(runs))
+    world = make_world_batch(wcfg, first.robots, len(runs))
     observation, _ = world.reset(seeds=[run.seed for run in runs])
     robots = Swarms.build(runs, ArenaGeometry.from_arena(wcfg.arena))
     w = len(runs)
