@@ -146,7 +146,7 @@ def side_by_side(opts) -> int:
             if child.returncode != 0:
                 print(child.stderr.strip().splitlines()[-1], file=sys.stderr)
                 return 1
-            print(child.stdout.strip(), flush=True)
+            print(child.stdout.rstrip(), flush=True)
     return 0
 
 

@@ -38,7 +38,6 @@ from machine_info import describe
 
 from sim_world import Command, load_world_config
 from sim_world.backend import make_world_batch
-from sim_world.physics import Arena
 from sim_world.placement import start_poses
 from swarm_contracts.configio import with_overrides
 from swarm_contracts.seeding import world_rng
@@ -195,12 +194,14 @@ def compare_backends(config, args) -> int:
             if child.returncode != 0:
                 print(child.stderr.strip().splitlines()[-1], file=sys.stderr)
                 return 1
-            print(child.stdout.strip(), flush=True)
+            print(child.stdout.rstrip(), flush=True)
     return 0
 
 
 def physics_only(config, robots: int = 36, ticks: int = 2000) -> float:
     """Microseconds per tick of `Arena.step` alone, robots driving straight at top speed."""
+    from sim_world.physics import Arena  # (not there since physics became ArenaSpace)
+
     poses = start_poses(config, robots, world_rng(0))
     arena = Arena(config, poses)
     arena.drive[:robots, 0] = config.robot.max_linear * np.cos(poses[:, 2])

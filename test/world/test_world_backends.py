@@ -179,3 +179,29 @@ def test_argos_reports_led_states_and_wall_kinds():
     observation = world.observe()
     assert observation.kinds[0, 4] == KIND_WALL and observation.kinds[1, 0] == KIND_WALL
     np.testing.assert_allclose(observation.ranges[0, 4], 0.1 - config.body_radius, atol=0.006)
+
+
+@pytest.mark.argos
+def test_an_argos_clone_continues_as_the_original():
+    # ARGoS's clone replays the run (ArgosWorldBatch.clone). Not run on pymunk here:
+    # its clone of world 1 of 2 drifted by 8e-14 m from the original in this very
+    # scenario (a robot against a wall), which is that world's own matter.
+    config = config_for("argos")
+    batch = make_world_batch(config, 4, 2)
+    batch.reset(seeds=[8, 9])
+    rng = np.random.default_rng(0)
+
+    def command():
+        return Command(np.full(8, 0.25), rng.uniform(-3, 3, 8), np.ones(8, dtype=np.uint8))
+
+    for _ in range(40):
+        batch.step(command())
+    copy = batch.clone([1])
+    np.testing.assert_array_equal(copy.pose, batch.pose[4:])
+    for _ in range(40):
+        given = command()
+        observation, _ = batch.step(given)
+        mine, _ = copy.step(Command(given.linear[4:], given.angular[4:], given.led[4:]))
+        np.testing.assert_array_equal(mine.pose, observation.pose[4:])
+    np.testing.assert_array_equal(copy.pucks[0], batch.pucks[1])
+    np.testing.assert_array_equal(copy.delivered[0], batch.delivered[1])
