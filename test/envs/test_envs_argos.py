@@ -19,8 +19,9 @@ def test_the_parallel_env_runs_on_argos() -> None:
     parallel_api_test(env, num_cycles=50)
     observations, _ = env.reset(seed=3)
     assert set(observations) == set(env.possible_agents)
-    for _ in range(100):
+    while env.agents:  # to the horizon (parallel_api_test left it at its 50 cycles)
         actions = {agent: env.action_space(agent).sample() for agent in env.agents}
         observations, rewards, _, _, _ = env.step(actions)
         assert all(np.isfinite(r) for r in rewards.values())
-    assert all(np.isfinite(o).all() for o in observations.values())
+        assert all(np.isfinite(o).all() for o in observations.values())
+    assert env.world.tick == env.max_cycles

@@ -190,6 +190,10 @@ py::array_t<std::int64_t> Delivered() {
 
 PYBIND11_MODULE(_native, m) {
    m.doc() = "ARGoS3 + Krembot foraging world, stepped from Python (one per process)";
+   // No colour codes: at exit ARGoS's logs would write a reset code to their
+   // streams (stdout, and LOG's into g_cLog, possibly destroyed by then).
+   LOG.DisableColoredOutput();
+   LOGERR.DisableColoredOutput();
    m.def("load", &Load, py::arg("experiment_file"), "Load the experiment (once per process).");
    m.def("loaded", [] { return g_strLoaded; }, "The loaded experiment file ('' if none).");
    m.def("reset", &Reset, py::arg("seed"), py::arg("poses"), py::arg("pucks"),
