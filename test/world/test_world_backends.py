@@ -205,3 +205,14 @@ def test_an_argos_clone_continues_as_the_original():
         np.testing.assert_array_equal(mine.pose, observation.pose[4:])
     np.testing.assert_array_equal(copy.pucks[0], batch.pucks[1])
     np.testing.assert_array_equal(copy.delivered[0], batch.delivered[1])
+
+
+@pytest.mark.argos
+def test_both_backends_start_a_seed_from_the_same_state():
+    first = {}
+    for backend in ("pymunk", "argos"):
+        world = make_world(config_for(backend, "arena2"), 9)
+        observation, _ = world.reset(seed=21)
+        first[backend] = (observation.pose, world.pucks)
+    np.testing.assert_allclose(first["argos"][0], first["pymunk"][0], atol=1e-9)
+    np.testing.assert_allclose(first["argos"][1], first["pymunk"][1], atol=1e-12)
