@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test
-from swarm_harness.envs import ForagingParallelEnv
 
 from sim_world import load_world_config
 from sim_world.config import with_world_overrides
+from swarm_harness.envs import ForagingParallelEnv
 
 pytestmark = pytest.mark.argos
 
