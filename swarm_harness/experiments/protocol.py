@@ -22,15 +22,19 @@ Per run:
    tables (no reset between the phases): the pucks delivered are the
    paper's metric; for learning methods also from a second, identical copy
    with fresh (untrained) tables and the same foraging, stage and random
-   state: the *fresh* control, which shows what learning adds. The two
-   arms differ only by their tables.
+   state: the *fresh* control, what the method's structure gives without
+   learning; and from a third, with every learner that is asked voting what
+   dynamic window would choose (`oracle`): the *oracle* bound, what a
+   perfect learner could reach through the same structure. The fresh and
+   learned arms differ only by their tables; the oracle only by its votes.
 
 Both arms run from copies, never from the original world: two copies of one
 snapshot are bit-identical, but a copy and the original are not (the copy's
 contact tree is rebuilt, so Chipmunk solves contacts in another order).
 Measured here, copying 10 worlds of 36 robots takes about 70 ms, some 55
-ticks of that batch; the fresh arm adds one evaluation phase per learning
-run (+40 % with 0.5 h of learning, +3 % with the paper's 12 h).
+ticks of that batch; the fresh and oracle arms add two evaluation phases
+per learning run (the oracle's on the hybrid path, since the one-pass
+kernel does not implement it).
 """
 
 from __future__ import annotations
@@ -46,6 +50,7 @@ from sim_world.world import WorldBatch
 from swarm_contracts.configio import ConfigError, with_overrides
 from swarm_contracts.provenance import settings_hash
 from swarm_contracts.types import Command, Observation
+from swarm_harness.experiments.oracle import make_oracle
 from swarm_harness.experiments.sweep import RunSpec, Task
 from swarm_rl.config import RobotConfig, load_robot_config
 from swarm_rl.persistence import runtime_copy
@@ -126,6 +131,14 @@ class Swarms:
                 parts.append((slice(start, start + size), copy, True))
                 start += size
         return Swarms(parts, self.robots)
+
+    def oracle(self) -> Swarms:
+        """The learning parts only, rows re-based, each method replaced by its oracle
+        (`swarm_harness.experiments.oracle`), in the same runtime state."""
+        swarms = self.control(tables=True)
+        for _, batch, _ in swarms.parts:
+            make_oracle(batch)
+        return swarms
 
     def act(self, observation: Observation) -> Command:
         """One tick of every robot; the commands in row order."""
@@ -215,11 +228,17 @@ def _per_world(values: np.ndarray, worlds: int) -> np.ndarray:
 
 
 FRESH_FIELDS = ("pucks", "stages", "completed", "total_c_s", "total_p_s", "c_fraction")
-"""The control arm's columns, each stored as ``fresh_<name>`` (and fresh_mean_reward)."""
+"""An extra arm's columns, each stored as ``<arm>_<name>`` (and <arm>_mean_reward)."""
+EXTRA_ARMS = ("fresh", "oracle")
+"""The evaluation arms of a learning run besides the learned one, by column prefix."""
 
 
 def run_task(
-    task: Task, progress: Callable[[int], None] | None = None, *, control_tables: str = "fresh"
+    task: Task,
+    progress: Callable[[int], None] | None = None,
+    *,
+    control_tables: str = "fresh",
+    oracle: bool = True,
 ) -> list[dict]:
     """Run every run of `task` through the protocol; one result row per run.
 
@@ -228,8 +247,9 @@ def run_task(
     copy of the snapshot with the learned tables and, for learning methods,
     from another with fresh tables (`control_tables="learned"` gives the
     control arm the learned tables instead: a check that the arms differ
-    only by their tables). `progress` is called now and then with the
-    robot-steps simulated since the last call.
+    only by their tables) and, unless not `oracle`, from a third with the
+    oracle's votes. `progress` is called now and then with the robot-steps
+    simulated since the last call.
     """
     runs = task.runs
     first = runs[0]
@@ -250,22 +270,28 @@ def run_task(
     # Both arms start from copies of the snapshot, never from the original:
     # two copies are bit-identical, a copy and the original are not.
     control = robots.control(tables=control_tables == "learned")
+    bound = robots.oracle() if learners and oracle else None
     fresh_world = world.clone(learners) if learners else None
+    oracle_world = world.clone(learners) if bound is not None else None
     ticks = first.evaluation_ticks
     evaluation = _evaluate(world.clone(), robots, ticks, progress)
     fresh = _evaluate(fresh_world, control, ticks, progress) if learners else []
-    fresh_of = dict(zip(learners, fresh, strict=True))
+    bounds = _evaluate(oracle_world, bound, ticks, progress) if bound is not None else []
+    arms = {
+        "fresh": dict(zip(learners, fresh, strict=True)),
+        "oracle": dict(zip(learners, bounds, strict=False)),
+    }
     learning = {
         "pucks_learning": learned,
         "learning_stages": learning_stages,
         "curve": curve,
         "wall": (time.perf_counter() - started) / w,
     }
-    return _rows(runs, wcfg, robots, evaluation, fresh_of, learning)
+    return _rows(runs, wcfg, robots, evaluation, arms, learning)
 
 
-def _rows(runs, wcfg, robots: Swarms, evaluation, fresh_of: dict, learning: dict) -> list[dict]:
-    """The task's result rows: settings, both arms, the learning phase, provenance."""
+def _rows(runs, wcfg, robots: Swarms, evaluation, arms: dict, learning: dict) -> list[dict]:
+    """The task's result rows: settings, the arms, the learning phase, provenance."""
     memory = robots.memory()
     configs = {run.robot_key: robot_config(run) for run in runs}
     rows = []
@@ -273,8 +299,10 @@ def _rows(runs, wcfg, robots: Swarms, evaluation, fresh_of: dict, learning: dict
         row = run.settings()
         row["config_hash"] = settings_hash(wcfg, configs[run.robot_key])
         row.update(evaluation[k])
-        arm = fresh_of.get(k, {})
-        row.update({f"fresh_{name}": arm.get(name) for name in (*FRESH_FIELDS, "mean_reward")})
+        for prefix in EXTRA_ARMS:
+            arm = arms[prefix].get(k, {})
+            fields = (*FRESH_FIELDS, "mean_reward")
+            row.update({f"{prefix}_{name}": arm.get(name) for name in fields})
         row.update(
             pucks_learning=int(learning["pucks_learning"][k]),
             learning_stages=int(learning["learning_stages"][k]),

@@ -21,7 +21,7 @@ from pathlib import Path
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-__all__ = ["SCHEMA", "ResultStore"]
+__all__ = ["ARMS", "SCHEMA", "ResultStore", "arm_value", "long_rows"]
 
 _ARM = (
     ("completed", pa.int64()),
@@ -31,8 +31,21 @@ _ARM = (
     ("mean_reward", pa.float64()),
 )
 """The stage statistics of an evaluation arm (see SCHEMA)."""
+ARMS = ("learned", "fresh", "oracle")
+"""The evaluation arms of a learning run: the learned tables (unprefixed columns),
+fresh tables (``fresh_``) and the oracle bound (``oracle_``)."""
 FRESH_COLUMNS = ("fresh_pucks", "fresh_stages", *(f"fresh_{name}" for name, _ in _ARM))
 """The control arm's columns: null for non-learning methods and in older stores."""
+ORACLE_COLUMNS = ("oracle_pucks", "oracle_stages", *(f"oracle_{name}" for name, _ in _ARM))
+"""The oracle arm's columns: null for non-learning methods and in stores before issue 23."""
+
+
+def _arm_columns(prefix: str) -> list[tuple[str, pa.DataType]]:
+    return [
+        (f"{prefix}_{name}", kind)
+        for name, kind in (("pucks", pa.int64()), ("stages", pa.int64()), *_ARM)
+    ]
+
 
 SCHEMA = pa.schema(
     [
@@ -55,10 +68,8 @@ SCHEMA = pa.schema(
         ("mean_c_s", pa.float64()),
         ("mean_p_s", pa.float64()),
         *_ARM,
-        *[
-            (f"fresh_{name}", kind)
-            for name, kind in (("pucks", pa.int64()), ("stages", pa.int64()), *_ARM)
-        ],
+        *_arm_columns("fresh"),
+        *_arm_columns("oracle"),
         ("learning_stages", pa.int64()),
         ("learner_states", pa.int64()),
         ("learner_bytes", pa.int64()),
@@ -79,7 +90,12 @@ stages, mean_c_s, mean_p_s: collision stages begun in the evaluation phase
 total_c_s, total_p_s: their summed C and P, s; c_fraction: C / (C + P);
 mean_reward: mean reward per completed stage. fresh_*: the same for the
 evaluation of learning methods run again with fresh (untrained) tables from
-the same world and robot state (null for non-learning methods).
+the same world and robot state (null for non-learning methods). oracle_*: the
+same for the oracle arm, every asked learner voting dynamic window's choice
+(`swarm_harness.experiments.oracle`; null for non-learning methods and in
+stores made before it existed). A row holds its run's three arms side by
+side; `arm_value` reads a column of one arm, and `long_rows` gives one row
+per (run, arm) with an ``arm`` key.
 learning_stages: stages in the learning phase (the warm-up for non-learners).
 learner_states / learner_bytes: stored states and bytes of learner state per
 robot. curve: pucks delivered per learning-curve window of the learning phase
@@ -93,6 +109,28 @@ Stores written before a column existed read it as null.
 PROVENANCE_COLUMNS = ("wall_seconds", "code_version")
 RESULT_COLUMNS = tuple(name for name in SCHEMA.names if name not in PROVENANCE_COLUMNS)
 """Columns that are a deterministic function of the run's settings."""
+
+
+def arm_value(row: dict, arm: str, column: str = "pucks") -> object:
+    """`column` of `arm` (learned, fresh, oracle) in a store row; None where the arm was
+    not run (a non-learning method, or a store made before the arm existed)."""
+    if arm not in ARMS:
+        raise ValueError(f"arm must be one of {ARMS}, got {arm!r}")
+    return row.get(column if arm == "learned" else f"{arm}_{column}")
+
+
+def long_rows(rows: Sequence[dict]) -> list[dict]:
+    """One dict per (run, arm that was run): the run's settings, ``arm``, and that arm's
+    evaluation columns unprefixed (pucks, stages, completed, ..., mean_reward)."""
+    names = ("pucks", "stages", *(name for name, _ in _ARM))
+    prefixed = {f"{arm}_{name}" for arm in ARMS[1:] for name in names}
+    out = []
+    for row in rows:
+        base = {k: v for k, v in row.items() if k not in prefixed and k not in names}
+        for arm in ARMS:
+            if arm_value(row, arm) is not None:
+                out.append({**base, "arm": arm, **{n: arm_value(row, arm, n) for n in names}})
+    return out
 
 
 class ResultStore:

@@ -16,10 +16,12 @@ from sim_world.config import load_world_config
 from sim_world.world import WorldBatch
 from swarm_contracts.configio import from_mapping
 from swarm_contracts.types import Command
+from swarm_harness.experiments.oracle import make_oracle
 from swarm_harness.experiments.protocol import robot_config, run_task
 from swarm_harness.experiments.schema import Experiment
-from swarm_harness.experiments.store import FRESH_COLUMNS
+from swarm_harness.experiments.store import FRESH_COLUMNS, ORACLE_COLUMNS, long_rows
 from swarm_harness.experiments.sweep import Task, expand
+from swarm_rl.actions import dynamic_window
 from swarm_rl.persistence import runtime_copy
 from swarm_rl.robot import ArenaGeometry, RobotBatch
 
@@ -63,9 +65,49 @@ def test_non_learners_warm_up_as_long_as_learners(small: Experiment, batched) ->
     for row in batched:
         assert len(row["curve"]) == 6 and row["learning_stages"] > 0
         if row["method"] == "random":
-            assert all(row[c] is None for c in FRESH_COLUMNS)
+            assert all(row[c] is None for c in (*FRESH_COLUMNS, *ORACLE_COLUMNS))
         else:
             assert row["fresh_pucks"] >= 0 and row["fresh_completed"] >= 0
+            assert row["oracle_pucks"] >= 0 and row["oracle_completed"] >= 0
+
+
+def test_long_rows_give_one_row_per_arm(batched) -> None:
+    arms = {}
+    for row in long_rows(batched):
+        arms.setdefault(row["method"], set()).add(row["arm"])
+        assert "fresh_pucks" not in row and "oracle_pucks" not in row
+    assert arms == {"random": {"learned"}, "modular": {"learned", "fresh", "oracle"},
+                    "r_learning": {"learned", "fresh", "oracle"}}  # fmt: skip
+
+
+@pytest.mark.parametrize("method", ["modular", "r_learning"])
+def test_the_oracle_votes_dynamic_windows_choice(small: Experiment, method: str) -> None:
+    config = load_world_config(arena="arena1")
+    world = WorldBatch(config, 6, 2)
+    observation, _ = world.reset(seeds=[0, 1])
+    run = next(r for r in expand(small) if r.method == method)
+    robots = RobotBatch.for_worlds(
+        robot_config(run), ArenaGeometry.from_arena(config.arena), [0, 1], 6, learning=False
+    )
+    make_oracle(robots)
+    clearance = robots.config.avoidance.dynamic_window_clearance
+    voted = 0
+    for _ in range(600):
+        command = robots.act(observation)
+        choice = robots.decisions
+        if choice is not None:
+            best = dynamic_window(np.asarray(observation.ranges)[choice.rows], clearance)
+            if method == "modular":
+                blocked = choice.sensor_state > 0
+                assert np.array_equal(
+                    choice.votes[blocked], np.broadcast_to(best[:, None], blocked.shape)[blocked]
+                )
+                voted += int(blocked.sum())
+            else:
+                assert np.array_equal(choice.action, best)
+                voted += len(choice.rows)
+        observation, _ = world.step(command)
+    assert robots.core == "hybrid" and voted > 0
 
 
 def test_result_columns(batched) -> None:
