@@ -38,6 +38,7 @@ from .methods import DynamicWindowMethod, ModularMethod, RandomMethod
 from .records import Decisions
 
 if TYPE_CHECKING:
+    from .config import RobotConfig
     from .robot import RobotBatch
 
 CORES = ("auto", "compiled", "python")
@@ -49,8 +50,19 @@ def one_pass(batch: RobotBatch) -> bool:
     random, dynamic window)."""
     method = batch.method
     if type(method) is ModularMethod:
-        return method.fixed is None
+        return method.fixed is None and not beyond_kernels(batch.config)
     return type(method) in (RandomMethod, DynamicWindowMethod)
+
+
+def beyond_kernels(config: RobotConfig) -> bool:
+    """Whether `config` asks for a setting the one-pass kernel does not implement (the
+    readings beyond the paper: the progress reward, kind states, confidence weights);
+    such a batch runs on the hybrid path."""
+    return (
+        config.reward.kind not in ("delta", "omega", "ei")
+        or config.method.state not in ("binary", "extended")
+        or config.council.blocked_weight != "share"
+    )
 
 
 def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
@@ -119,7 +131,7 @@ class _Core:
         ip[k.I_END_WHEN_CLEAR] = batch._end_when_clear
         ip[k.I_C_UNTIL_FREE] = batch._c_until_free
         ip[k.I_EXTENDED] = batch._extended
-        ip[k.I_REWARD] = k.REWARD_KINDS[config.reward.kind]
+        ip[k.I_REWARD] = k.REWARD_KINDS.get(config.reward.kind, -1)  # -1: the numpy stages'
         self._fp, self._ip = fp, ip
         self._radius = np.float32(batch._radius)  # the readings are compared at float32
         self.geometry = batch.geometry

@@ -99,8 +99,11 @@ class MethodConfig(Config):
     """A registered method's name (swarm_rl.registry: the built-ins random, dynamic_window,
     modular, r_learning, q_learning_ct, r_learning_algorithmic, and any registered through
     the swarm_rl.methods entry point group; docs/methods.md)."""
-    state: Literal["binary", "extended"] = "binary"
-    """Per-sensor states of the modular method: binary (2) or extended (9)."""
+    state: Literal["binary", "extended", "kind"] = "binary"
+    """Per-sensor states of the modular method: binary (2), extended (9), or kind (3:
+    clear, a robot within the collision radius, a wall within it; beyond the paper,
+    docs/model.md: the learners of robot and wall sensors are asked, the others vote
+    as ``council.clear_vote`` says)."""
 
     @field_validator("name")
     @classmethod
@@ -111,8 +114,11 @@ class MethodConfig(Config):
 class RewardConfig(Config):
     """The stage reward (paper Eq. 3, 4)."""
 
-    kind: Literal["delta", "omega", "ei"] = "delta"
-    """delta (difference reward, Eq. 4), omega (P - C, Eq. 3) or ei (C / (C + P), a cost)."""
+    kind: Literal["delta", "omega", "ei", "progress"] = "delta"
+    """delta (difference reward, Eq. 4), omega (P - C, Eq. 3), ei (C / (C + P), a cost),
+    or progress (beyond the paper, docs/model.md): the robot's displacement over the
+    stage along the foraging course it held when the stage began (toward its base when
+    carrying, its search heading otherwise), m."""
     alpha: float = Field(1.0, ge=0.0)
     """Eq. 4's alpha: rate of productivity lost per second in collision."""
     beta: float = Field(1.0, ge=0.0)
@@ -149,6 +155,14 @@ class CouncilConfig(Config):
     clear_vote: Literal["sector", "heading"] = "sector"
     """What a clear sensor's learner recommends, "its own direction": the sensor's own
     direction (sector), or the robot's own heading, i.e. keep going (heading)."""
+    blocked_weight: Literal["share", "confidence"] = "share"
+    """The weight of a blocked sensor's vote: share (the paper: 1, like every vote, so m
+    blocked learners hold m/8 of the mass), or confidence (beyond the paper,
+    docs/model.md): (8 / m) n / (n + confidence_stages), n the stages the learner has
+    seen in its state, so sure learners together outweigh the clear ones and fresh
+    learners have no say."""
+    confidence_stages: float = Field(20.0, gt=0.0)
+    """The stages at which a blocked learner's confidence weight is half its maximum."""
 
 
 class RLearningConfig(Config):

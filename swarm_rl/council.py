@@ -42,6 +42,25 @@ def distribution(votes: np.ndarray, weights: np.ndarray) -> np.ndarray:
     return fused / np.add.reduce(fused, axis=1, keepdims=True)
 
 
+def weighted_distribution(
+    votes: np.ndarray, weights: np.ndarray, vote_weights: np.ndarray
+) -> np.ndarray:
+    """`distribution` with each vote (M, L) counted `vote_weights` (M, L) times (>= 0,
+    a row of zero weights counts every vote once): ``blocked_weight: confidence``."""
+    none = np.add.reduce(vote_weights, axis=1, keepdims=True) <= 0.0
+    vote_weights = np.where(none, 1.0, vote_weights)
+    fused = np.add.reduce(weights[votes.T] * vote_weights.T[:, :, None], axis=0)
+    return fused / np.add.reduce(fused, axis=1, keepdims=True)
+
+
+def confidence_weights(block: np.ndarray, seen: np.ndarray, half: float) -> np.ndarray:
+    """Vote weights (M, 8): 1 for a clear sensor, (8 / m) n / (n + half) for each of the m
+    blocked sensors, n (M, 8) the stages its learner has seen in its state."""
+    m = np.maximum(np.add.reduce(block, axis=1, keepdims=True), 1)
+    sure = seen / (seen + half)
+    return np.where(block, (DIRECTIONS / m) * sure, 1.0)
+
+
 def sample(probabilities: np.ndarray, uniforms: np.ndarray) -> np.ndarray:
     """Inverse-CDF draws (M,) from distributions (M, K) with uniforms (M,) in [0, 1)."""
     cdf = np.add.accumulate(probabilities, axis=1)

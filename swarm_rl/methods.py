@@ -254,6 +254,9 @@ class ModularMethod(Method):
         # a clear learner's fixed vote: its sensor's own direction, or the robot's heading
         self.clear_votes = _OWN_DIRECTION if config.council.clear_vote == "sector" else _AHEAD
         self.per_time = not rewards.is_rate(config.reward)
+        # readings beyond the paper (docs/model.md): which learners are asked, their weight
+        self.asks_walls = config.method.state == "kind"
+        self.confidence = config.council.blocked_weight == "confidence"
 
     def learner_arrays(self) -> dict[str, np.ndarray]:
         return self.learner.arrays()
@@ -271,7 +274,8 @@ class ModularMethod(Method):
         # a clear sensor's learner recommends its own direction (paper Section 4.1);
         # only the blocked sensors' learners are asked (the others' answers are unused)
         votes = np.repeat(self.clear_votes, len(stage.rows), axis=0)
-        robot, sensor = stage.block.nonzero()
+        asked = stage.sensor_state > 0 if self.asks_walls else stage.block
+        robot, sensor = asked.nonzero()
         if robot.size:
             votes[robot, sensor] = self.learner.choose(
                 stage.rows[robot],
@@ -280,10 +284,19 @@ class ModularMethod(Method):
                 greedy=not learning,
                 learners=sensor,
             )
-        dist = council.distribution(votes, self.kernel)
+        if self.confidence:
+            dist = council.weighted_distribution(votes, self.kernel, self._weights(stage, asked))
+        else:
+            dist = council.distribution(votes, self.kernel)
         action = council.sample(dist, stage.uniforms[:, 3])
         heading = actions.vectorial_heading(action)
         return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)
+
+    def _weights(self, stage: StageInput, asked: np.ndarray) -> np.ndarray:
+        """The council's confidence weights (M, 8) of the asked learners' votes."""
+        counts = self.learner.counts[stage.rows[:, None], np.arange(SENSORS), stage.sensor_state]
+        seen = np.add.reduce(counts, axis=2)
+        return council.confidence_weights(asked, seen, self.config.council.confidence_stages)
 
     def learn(self, done: Transition) -> None:
         if self.fixed is not None:

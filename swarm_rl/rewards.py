@@ -15,7 +15,7 @@ import numpy as np
 
 from .config import RewardConfig
 
-REWARDS = ("delta", "omega", "ei")
+REWARDS = ("delta", "omega", "ei", "progress")
 
 
 def delta(c: np.ndarray, p: np.ndarray, n: np.ndarray, alpha: float, beta: float) -> np.ndarray:
@@ -40,8 +40,19 @@ def ei(c: np.ndarray, p: np.ndarray) -> np.ndarray:
     return np.divide(c, total, out=np.zeros_like(total, dtype=float), where=total > 0)
 
 
-def reward(config: RewardConfig, c: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The configured reward of stages (M,) from C, P (M,) s and n (M,)."""
+def reward(
+    config: RewardConfig,
+    c: np.ndarray,
+    p: np.ndarray,
+    n: np.ndarray,
+    progress: np.ndarray | None = None,
+) -> np.ndarray:
+    """The configured reward of stages (M,) from C, P (M,) s, n (M,) and, for the
+    progress reward, the stages' progress along the course (M,) m."""
+    if config.kind == "progress":
+        if progress is None:
+            raise ValueError("the progress reward needs the stages' progress")
+        return progress
     if config.kind == "delta":
         return delta(c, p, n, config.alpha, config.beta)
     if config.kind == "omega":

@@ -45,6 +45,7 @@ from .states import (
     binary_states,
     extended_states,
     full_state,
+    kind_states,
     robots_in_collision,
 )
 
@@ -144,6 +145,7 @@ class RobotBatch:
         self._wall_spread = np.radians(fc.wall_spread_deg)
         self._w_max = fc.max_angular_speed
         self._extended = self.method.per_sensor and config.method.state == "extended"
+        self._kind_states = self.method.per_sensor and config.method.state == "kind"
         self._init_state()
         self.core_request = core
         """The ``core`` asked for (auto, compiled, python); `core` says which one runs."""
@@ -331,9 +333,20 @@ class RobotBatch:
         cfg = self.config
         bl = block[rows]
         heading_nb = np.asarray(obs.neighbour_heading)[rows].astype(np.float32).astype(float)
-        sensor_state = extended_states(bl, heading_nb) if self._extended else binary_states(bl)
+        if self._kind_states:
+            wall = (ranges[rows] <= self._radius) & (kinds[rows] == KIND_WALL)
+            sensor_state = kind_states(bl, wall)
+        elif self._extended:
+            sensor_state = extended_states(bl, heading_nb)
+        else:
+            sensor_state = binary_states(bl)
         full = full_state(bl)
-        previous = self._book.close(rows, tick, full, self.method, self.learning)
+        book = self._book
+        xy = np.asarray(obs.pose)[rows, :2] if book.tracks_progress else None
+        progress = book.progress(rows, xy) if xy is not None else None
+        previous = book.close(rows, tick, full, self.method, self.learning, progress)
+        if xy is not None:  # the course held as the stage begins, before it is replaced
+            book.mark_course(rows, xy, np.where(carrying[rows], home[rows], self._target[rows]))
         stage_in = StageInput(rows, bl, sensor_state, full, u[rows, 2:6])
         if self.method.uses_surroundings:
             stage_in.ranges = ranges[rows]

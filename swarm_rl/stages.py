@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from swarm_contracts import fmath
+
 from . import rewards
 from .config import RewardConfig
 from .methods import Choice, Method, Transition
@@ -44,6 +46,11 @@ class StageBook:
             "totals": np.zeros((robots, 4)),
             "counted_stages": np.zeros(robots, dtype=np.int64),
         }
+        self.tracks_progress = reward.kind == "progress"
+        """Whether the book keeps each stage's start and course (the progress reward)."""
+        if self.tracks_progress:
+            self.arrays["start_xy"] = np.zeros((robots, 2))
+            self.arrays["start_course"] = np.zeros(robots)
         a = self.arrays
         self.stage, self.clear_tick, self.previous = a["stage"], a["clear_tick"], a["previous"]
         self.stage_start, self.totals = a["stage_start"], a["totals"]
@@ -52,11 +59,31 @@ class StageBook:
         """C ends at the first tick a robot in collision is clear; any_block (B,) bool."""
         self.clear_tick[(self.clear_tick < 0) & ~any_block] = tick
 
+    def progress(self, rows: np.ndarray, xy: np.ndarray) -> np.ndarray:
+        """The running stages' progress (M,) m: the displacement from the stage's start to
+        `xy` (M, 2) along the course held when it began (`mark_course`)."""
+        course = self.arrays["start_course"][rows]
+        moved = xy - self.arrays["start_xy"][rows]
+        sin, cos = fmath.sincos(course)
+        return moved[:, 0] * cos + moved[:, 1] * sin
+
+    def mark_course(self, rows: np.ndarray, xy: np.ndarray, course: np.ndarray) -> None:
+        """The beginning stages' start (M, 2) m and foraging course (M,) rad, world frame."""
+        self.arrays["start_xy"][rows] = xy
+        self.arrays["start_course"][rows] = course
+
     def close(
-        self, rows: np.ndarray, tick: int, next_full: np.ndarray, method: Method, learning: bool
+        self,
+        rows: np.ndarray,
+        tick: int,
+        next_full: np.ndarray,
+        method: Method,
+        learning: bool,
+        progress: np.ndarray | None = None,
     ) -> dict[str, np.ndarray]:
         """Finish the running stage of `rows` (M,) now: C, P, reward, counters, learning.
 
+        `progress` (M,) m: the stages' progress, for the progress reward only.
         Returns the record fields ``previous_*`` (M,) (NaN for robots at stage 0).
         """
         valid = self.stage[rows] > 0
@@ -67,7 +94,7 @@ class StageBook:
         c = c_ticks * self.dt
         p = (length - c_ticks) * self.dt
         prev = self.previous[rows]
-        value = rewards.reward(self.reward_config, c, p, prev[:, _N])
+        value = rewards.reward(self.reward_config, c, p, prev[:, _N], progress)
         cv, pv, vv = c, p, value  # the completed stages' values
         cvt = c_ticks
         if not np.logical_and.reduce(valid):

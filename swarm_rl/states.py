@@ -23,7 +23,7 @@ KIND_WALL = 2
 _BITS = (1 << np.arange(SENSORS)).astype(np.int64)
 _NEXT = (np.arange(SENSORS) + 1) % SENSORS  # the counter-clockwise neighbour of each sensor
 
-STATES_PER_SENSOR = {"binary": 2, "extended": 9}
+STATES_PER_SENSOR = {"binary": 2, "extended": 9, "kind": 3}
 FULL_STATES = 2**SENSORS
 
 
@@ -41,6 +41,12 @@ def extended_states(block: np.ndarray, neighbour_heading: np.ndarray) -> np.ndar
     """
     steps = np.rint(np.nan_to_num(neighbour_heading) / STEP).astype(np.int64) % SENSORS
     return np.where(block, steps + 1, 0)
+
+
+def kind_states(block: np.ndarray, wall: np.ndarray) -> np.ndarray:
+    """Per-sensor kind states (M, 8) int64: 0 clear, 1 a robot within the collision radius,
+    2 a wall within it (and no robot); beyond the paper (docs/model.md)."""
+    return np.where(block, 1, np.where(wall, 2, 0)).astype(np.int64)
 
 
 def full_state(block: np.ndarray) -> np.ndarray:

@@ -5,10 +5,12 @@ its probe). From a third identical copy of the world and robots at the end
 of learning, every learner that is asked votes what dynamic window would
 choose from the same readings:
 
-- modular: every blocked sensor's learner votes dynamic window's heading;
-  the clear learners keep their fixed votes (``council.clear_vote``) and the
-  council fuses and samples as configured. What a perfect learner could move
-  through the council's structure, not more;
+- modular: every blocked sensor's learner (under ``method.state: kind`` also
+  every wall sensor's: the learners that are asked) votes dynamic window's
+  heading; the clear learners keep their fixed votes (``council.clear_vote``)
+  and the council fuses and samples as configured (under ``blocked_weight:
+  confidence`` with a sure learner's full weight). What a perfect learner
+  could move through the council's structure, not more;
 - the full-state learners (R-learning, CT Q-learning): the learner's action
   is dynamic window's heading;
 - R-learning over algorithms: the learner always picks Dynamic Window.
@@ -48,8 +50,14 @@ class _OracleCouncil(ModularMethod):
         clear = np.arange(8)[None, :] if cfg.clear_vote == "sector" else np.zeros((1, 8), int)
         votes = np.repeat(clear, len(stage.rows), axis=0)
         best = oracle_action(self, stage)
-        votes = np.where(stage.block, best[:, None], votes)
-        dist = council.distribution(votes, council.kernel(cfg.sigma, cfg.sigma_unit))
+        asked = stage.sensor_state > 0 if self.asks_walls else stage.block
+        votes = np.where(asked, best[:, None], votes)
+        kernel = council.kernel(cfg.sigma, cfg.sigma_unit)
+        if self.confidence:  # a perfect learner is sure: the full weight
+            weights = council.confidence_weights(asked, np.ones(asked.shape), 0.0)
+            dist = council.weighted_distribution(votes, kernel, weights)
+        else:
+            dist = council.distribution(votes, kernel)
         action = council.sample(dist, stage.uniforms[:, 3])
         heading = actions.vectorial_heading(action)
         return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)

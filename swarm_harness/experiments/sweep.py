@@ -110,8 +110,8 @@ class RunSpec:
     @property
     def robot_steps(self) -> int:
         """Robot-steps of the whole run (robots x ticks), the unit of cost; learning
-        methods run the evaluation twice (learned and fresh tables)."""
-        evaluations = 2 if self.learns else 1
+        methods run the evaluation three times (learned and fresh tables, the oracle)."""
+        evaluations = 3 if self.learns else 1
         return self.robots * (self.learning_ticks + evaluations * self.evaluation_ticks)
 
     def settings(self) -> dict[str, object]:

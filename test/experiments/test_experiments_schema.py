@@ -73,7 +73,7 @@ def test_paper_file_is_the_full_protocol() -> None:
     assert len(learning) == 7 * 3 * 9 * 20
     assert len(runs) - len(learning) == 2 * 3 * 9 * 20
     steps = sum(run.robot_steps for run in learning)
-    assert 30e9 < steps < 35e9
+    assert 30e9 < steps < 36e9  # three evaluation arms per learning run
 
 
 def test_run_ids_are_stable_and_independent_of_order(tmp_path: Path) -> None:

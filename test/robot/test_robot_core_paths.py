@@ -52,6 +52,10 @@ HYBRID = [
     {"method.name": "r_learning_algorithmic"},
     {"ucb.arithmetic": "fixed"},
     {"ucb.arithmetic": "fixed", "council.sigma_unit": "step", "method.state": "extended"},
+    # the readings beyond the paper: the one-pass kernel does not implement them
+    {"reward.kind": "progress"},
+    {"council.blocked_weight": "confidence"},
+    {"method.state": "kind", "council.clear_vote": "heading"},
 ]
 
 
