@@ -1,8 +1,8 @@
 """Vectorised sector range sensing for many robots in many square arenas at once.
 
 `SensorModel` runs the sector model below (``sensor.model: sector``, the
-default) or the ARGoS Krembot plugin's ray-and-camera model
-(``sensor.model: argos``, `sim_world.argos_sensing`).
+default before issue 11) or the ARGoS Krembot plugin's ray-and-camera model
+(``sensor.model: argos``, the default, `sim_world.argos_sensing`).
 
 Sector model (docs/model.md, "World"): sensor k of a robot is a wedge with
 its apex at the robot's centre, centred on heading + k * 45 deg and

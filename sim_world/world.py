@@ -191,9 +191,13 @@ class WorldBatch:
         """An independent copy of worlds `worlds` (default: all), as they are now.
 
         Each world's physics is copied whole (`ArenaSpace.clone`), with its random
-        stream, pucks, carried pucks, LEDs and counts, so the copy driven by the
-        same commands continues bit-identically to the original. The copy's
-        worlds are numbered 0..k-1 in the order given; `observe()` gives its
+        stream, pucks, carried pucks, LEDs and counts. Two copies of one state driven
+        by the same commands continue bit-identically to each other, but not to the
+        original: a copy's contact tree is rebuilt, so Chipmunk solves contacts in
+        another order (36 robots of arena1 in a random walk, seed 0: up to 0.62 m,
+        0.11 m on average, apart from the original after 1,200 ticks; the copies
+        equal). Compare copies with copies (as the experiment protocol does). The
+        copy's worlds are numbered 0..k-1 in the order given; `observe()` gives its
         current observation.
         """
         self._require_reset()

@@ -54,9 +54,11 @@ class Observation:
     time: float
     """Simulated time, s (tick * dt)."""
     ranges: np.ndarray
-    """(B, 8) float: distance from the body surface to the nearest object in each
-    sector, m; ``inf`` where nothing is within range. Sector i looks at i * 45 deg
-    counter-clockwise from the heading."""
+    """(B, 8) float: sensor i's distance reading from the body surface, m; ``inf``
+    where nothing is within range. Sensor i looks at i * 45 deg counter-clockwise
+    from the heading. Under ``sensor.model: argos`` (the default) it is the distance
+    along the sensor's ray, so a robot beside the ray is not ranged; under
+    ``sector`` the nearest object anywhere in the 45-degree sector."""
     kinds: np.ndarray
     """(B, 8) uint8: what that object is (0 none, 1 robot, 2 wall)."""
     neighbour_heading: np.ndarray

@@ -2,18 +2,21 @@
 # what learning adds (docs/model.md, "Beyond the paper"), each measured with
 # its three arms (learned tables, fresh tables, the oracle bound) from
 # identical copies of the world at the end of learning. Arena 1, 12 and 28
-# robots, 10 seeds; the modular method only (the readings are about its
-# learners and council). Run twice, 0.5 h and 2 h of learning:
+# robots, 10 seeds; the modular method (the readings are about its learners
+# and council) and dynamic window (once, for claim 3's test). Run twice,
+# 0.5 h and 2 h of learning:
 #   python -m swarm_harness.experiments run config/experiments/beyond.yaml \
 #       --out results/beyond/half_hour --protocol.learning_hours 0.5 --workers 2
 #   python -m swarm_harness.experiments run config/experiments/beyond.yaml \
-#       --out results/beyond/two_hours --workers 2
+#       --out results/beyond/two_hours --sweep.seeds.count 5 --workers 2
+# (the 2 h run has 5 seeds: the machine time of issue 23 ran out for 10)
 # The beyond readings run on the hybrid path (the one-pass kernel does not
 # implement them); about 35 minutes of 2 busy cores for 0.5 h, 90 for 2 h.
 name: beyond
 description: >-
   Readings beyond the paper, learned vs fresh tables vs the oracle bound
-  (arena 1; 12 and 28 robots; 10 seeds; the modular method).
+  (arena 1; 12 and 28 robots; 10 seeds; the modular method; dynamic window
+  for claim 3).
 sweep:
   arenas: [arena1]
   robots: [12, 28]
@@ -27,7 +30,7 @@ execution:
 comparisons:
   - name: modular
     title: The modular method, learned vs fresh vs oracle
-    methods: [modular]
+    methods: [modular, dynamic_window]
 readings:
   - name: default
     label: defaults (the paper's reading)
@@ -41,6 +44,7 @@ readings:
       paper's rewards score collision time, which does not rank methods by
       deliveries (issue 23).
     robot: {reward.kind: progress}
+    applies_to: [modular]
   - name: confidence_council
     label: confidence-weighted council (beyond the paper)
     description: >-
@@ -49,6 +53,7 @@ readings:
       vote each (m/8 of the mass), so that learned votes can steer and fresh
       ones cannot.
     robot: {council.blocked_weight: confidence}
+    applies_to: [modular]
   - name: wall_state
     label: robot / wall state (beyond the paper)
     description: >-
@@ -56,3 +61,4 @@ readings:
       and wall sensors are asked, so a sensor facing a wall no longer votes
       its own direction (into the wall) by rule.
     robot: {method.state: kind}
+    applies_to: [modular]

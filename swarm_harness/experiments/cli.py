@@ -5,6 +5,7 @@
         [--sweep.seeds.count 3 --protocol.learning_hours 2 ...]
     plots DIR [--figures DIR] [--reading NAME ...]
     report DIR [--figures DIR] [--output docs/reproduction.md] [--reading NAME ...]
+        [--probe DIR ...] [--beyond DIR ...] [--notes docs/claim_causes.yaml]
     estimate EXPERIMENT.yaml --rate ROBOT_STEPS_PER_S_PER_CORE [--cores N]
 
 Every setting of the experiment's `sweep`, `protocol` and `execution`
@@ -147,6 +148,11 @@ def _report(argv: list[str]) -> int:
         help="report only this reading (repeatable; default: every reading, the first in full)",
     )  # fmt: skip
     parser.add_argument(
+        "--beyond", action="append", default=[], metavar="DIR", help="results directory of "
+        "an experiment of readings beyond the paper, shown in a section of its own "
+        "(repeatable; its figures in DIR/figures)",
+    )  # fmt: skip
+    parser.add_argument(
         "--notes", default=None, metavar="YAML", help="the measured cause of claims that "
         "disagree: a YAML file mapping a claim's number to markdown, shown beside the claim",
     )  # fmt: skip
@@ -164,9 +170,14 @@ def _report(argv: list[str]) -> int:
         f"python -m swarm_harness.experiments run {shlex.quote(args.results)}/experiment.json"
     )
     probes = [(_stored(d), index_rows(ResultStore(d).rows())) for d in args.probe]
+    beyond = [
+        (_stored(d), index_rows(ResultStore(d).rows()),
+         os.path.relpath(Path(d) / "figures", output.parent))
+        for d in args.beyond
+    ]  # fmt: skip
     text = render_report(
         experiment, rows, figures, output, command, probes, args.reading, notes=notes,
-        existing_figures_only=True,
+        existing_figures_only=True, beyond=beyond,
     )  # fmt: skip
     output.parent.mkdir(parents=True, exist_ok=True)
     output.write_text(text)

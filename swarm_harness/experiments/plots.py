@@ -1,6 +1,7 @@
 """The figures (PNG, matplotlib's Agg backend): the paper's comparisons per arena,
 the learning curves (with the fresh-table evaluation beside them), learned vs
-fresh tables, and the memory table; per reading (the first reading's files
+fresh tables vs the oracle, stage reward against deliveries, and the memory
+table; per reading (the first reading's files
 have no suffix, the others' end in ``_<reading>``).
 
 Every figure is drawn from the results store and the experiment file alone;
@@ -37,6 +38,7 @@ __all__ = [
     "fresh_figure",
     "memory_figure",
     "plot_all",
+    "reward_figure",
     "suffix",
 ]
 
@@ -175,8 +177,8 @@ def fresh_figure(
     experiment: Experiment, arena: str, rows: dict, path: Path, reading: Reading | None = None
 ) -> bool:
     """Per learning line: evaluation pucks with learned (solid) and fresh (dashed) tables
-    vs robots (left), and learned - fresh with its paired 95 % CI (right); False if
-    there was no fresh arm."""
+    and the oracle (dotted, where the store has it) vs robots (left), and learned -
+    fresh with its paired 95 % CI (right); False if there was no fresh arm."""
     figure, (left, right) = plt.subplots(1, 2, figsize=(11.0, 5.2))
     drawn = False
     for index, line in enumerate(line for line in all_lines(experiment) if line.learns):
@@ -185,12 +187,14 @@ def fresh_figure(
             continue
         drawn = True
         learned = line_points(experiment, line, arena, rows, "pucks", reading)
+        oracle = line_points(experiment, line, arena, rows, "oracle_pucks", reading)
         colour, label = f"C{index % 10}", label_of(line, True, True)
-        for points, style in ((learned, "-"), (fresh, "--")):
+        for points, style in ((learned, "-"), (fresh, "--"), (oracle, ":")):
             left.errorbar(
                 [p.robots for p in points], [p.mean for p in points],
                 yerr=[0.0 if math.isnan(p.se) else p.se for p in points],
-                color=colour, linestyle=style, marker="o" if style == "-" else "x", capsize=2,
+                color=colour, linestyle=style, marker={"-": "o", "--": "x"}.get(style, "^"),
+                capsize=2,
             )  # fmt: skip
         diff = _differences(experiment, line, arena, rows, reading)
         right.errorbar(
@@ -199,7 +203,10 @@ def fresh_figure(
         )  # fmt: skip
     if drawn:
         minutes = experiment.protocol.evaluation_minutes
-        left.set_ylabel(f"Pucks in {minutes:g} min (solid: learned, dashed: fresh; ± SE)")
+        left.set_ylabel(
+            f"Pucks in {minutes:g} min (solid: learned, dashed: fresh, dotted: oracle; ± SE)",
+            fontsize=8,
+        )
         right.set_ylabel("Learned - fresh pucks (paired by seed, 95 % t CI)")
         right.axhline(0.0, color="black", linewidth=0.8)
         for axes in (left, right):
@@ -213,6 +220,61 @@ def fresh_figure(
             fontsize=10,
         )
         figure.tight_layout(rect=(0, 0.12, 1, 1))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        figure.savefig(path, dpi=DPI)
+    plt.close(figure)
+    return drawn
+
+
+def reward_figure(
+    experiment: Experiment, arena: str, rows: dict, path: Path, reading: Reading | None = None
+) -> bool:
+    """Per robot count: each run's mean stage reward against its pucks, one colour per
+    method (learning methods: learned arm filled, fresh arm hollow), titled with
+    Spearman's rho across the methods; False if no run has a stage reward."""
+    from swarm_harness.experiments.arms import methods_correlation
+
+    counts = list(experiment.sweep.robots)
+    columns = min(3, len(counts))
+    lines_n = math.ceil(len(counts) / columns)
+    figure, grid = plt.subplots(
+        lines_n, columns, figsize=(4.0 * columns, 3.4 * lines_n), squeeze=False
+    )
+    drawn = False
+    for axes, n in zip(grid.flat, counts, strict=False):
+        for index, line in enumerate(all_lines(experiment)):
+            if line.learns and line.reward != "delta":
+                continue
+            found = line_rows(experiment, line, arena, n, rows, reading)
+            colour = f"C{index % 10}"
+            for arm, face in (("", colour), ("fresh_", "none")):
+                pairs = [
+                    (r[f"{arm}mean_reward"], r[f"{arm}pucks"]) for r in found
+                    if r.get(f"{arm}pucks") is not None and r.get(f"{arm}mean_reward") is not None
+                ]  # fmt: skip
+                if pairs:
+                    drawn = True
+                    axes.scatter(
+                        [p[0] for p in pairs], [p[1] for p in pairs], s=14, edgecolors=colour,
+                        facecolors=face, label=label_of(line) if arm == "" and n == counts[0]
+                        else None,
+                    )  # fmt: skip
+        methods, rho, p = methods_correlation(experiment, rows, arena, n, reading)
+        across = "–" if math.isnan(rho) else f"{rho:+.2f} (p {p:.2f}, {methods} methods)"
+        axes.set_title(f"{n} robots: rho across methods {across}", fontsize=8)
+        axes.set_xlabel("Mean stage reward", fontsize=8)
+        axes.set_ylabel("Pucks in the evaluation", fontsize=8)
+        axes.grid(alpha=0.3)
+    for axes in list(grid.flat)[len(counts) :]:
+        axes.axis("off")
+    if drawn:
+        figure.legend(loc="lower center", ncol=4, fontsize=7)
+        figure.suptitle(
+            f"Stage reward against deliveries, {ARENA_NAMES.get(arena, arena)} (filled: "
+            f"learned or fixed, hollow: fresh tables){_subtitle(reading)}",
+            fontsize=10,
+        )
+        figure.tight_layout(rect=(0, 0.08, 1, 1))
         path.parent.mkdir(parents=True, exist_ok=True)
         figure.savefig(path, dpi=DPI)
     plt.close(figure)
@@ -252,7 +314,12 @@ def plot_all(
                 path = out / f"{experiment.name}_{comparison.name}_{arena}{tail}.png"
                 if comparison_figure(experiment, comparison, arena, rows, path, reading):
                     written.append(path)
-        for kind, draw in (("curves", curves_figure), ("fresh", fresh_figure)):
+        figures = (
+            ("curves", curves_figure),
+            ("fresh", fresh_figure),
+            ("reward_vs_pucks", reward_figure),
+        )
+        for kind, draw in figures:
             for arena in experiment.sweep.arenas:
                 path = out / f"{experiment.name}_{kind}_{arena}{tail}.png"
                 if draw(experiment, arena, rows, path, reading):

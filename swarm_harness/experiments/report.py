@@ -25,6 +25,8 @@ from swarm_harness.experiments.analysis import (
     line_points,
     mean_curve,
 )
+from swarm_harness.experiments.arms import arms_section, reward_section
+from swarm_harness.experiments.beyond import beyond_section
 from swarm_harness.experiments.claims import ALPHA, MARGIN, ClaimResult
 from swarm_harness.experiments.memory_table import ROBOT_RAM_BYTES, memory_rows
 from swarm_harness.experiments.plots import suffix
@@ -32,7 +34,6 @@ from swarm_harness.experiments.schema import Experiment, Reading
 from swarm_harness.experiments.sections import (
     claims_by_reading,
     effects_section,
-    fresh_section,
     matrix_section,
     stages_section,
 )
@@ -58,7 +59,21 @@ def _without_control(done, rows: dict) -> str:
     )
 
 
-def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]:
+def store_line(experiment: Experiment, rows: dict) -> str:
+    """What a store says of itself: its rows, their code versions and summed wall time."""
+    values = list(rows.values())
+    versions = sorted({str(r.get("code_version") or "unrecorded") for r in values})
+    wall = sum(float(r.get("wall_seconds") or 0.0) for r in values)
+    named = ", ".join(f"`{v}`" for v in versions) or "none"
+    return (
+        f"`{experiment.name}`: {len(values)} rows, code version{'s' * (len(versions) > 1)} "
+        f"{named}, {wall:,.0f} s of work-item wall time (the rows' wall_seconds summed)"
+    )
+
+
+def _what_was_run(
+    experiment: Experiment, rows: dict, command: str, probes: Sequence[tuple] = ()
+) -> list[str]:
     runs = expand(experiment)
     done = [run for run in runs if run.run_id in rows or run.legacy_id in rows]
     legacy = legacy_rows(experiment, rows)
@@ -77,11 +92,15 @@ def _what_was_run(experiment: Experiment, rows: dict, command: str) -> list[str]
         f"learning off and {protocol.evaluation_minutes:g} simulated minutes of evaluation "
         "in the same world (no reset between the phases); the metric is the pucks "
         "delivered during the evaluation. For each learning method the evaluation is run "
-        "twice from identical copies of the world and robots at the end of learning: with "
-        "the learned tables and with fresh (untrained) ones (the *fresh* control)."
-        + _without_control(done, rows),
+        "three times from identical copies of the world and robots at the end of learning: "
+        "with the learned tables, with fresh (untrained) ones (the *fresh* control) and "
+        "with every asked learner voting dynamic window's choice (the *oracle* bound; "
+        "stores made before it have no oracle arm)." + _without_control(done, rows),
         f"- Readings: {', '.join(f'`{r.name}`' for r in experiment.readings)}.",
         f"- Code versions of the rows: {_versions(done, rows)}.",
+        "- The stores, as they describe themselves: "
+        + "; ".join(store_line(e, r) for e, r in [(experiment, rows), *probes])
+        + ".",
         f"- Runs finished: {len(done)} of {len(runs)} ({len(learning)} with a learning phase), "
         f"{steps / 1e9:.2f} billion robot-steps.",
         f"- Made with `{command}`. Sweeps resume: the same command with more seeds "
@@ -318,6 +337,7 @@ def render_report(
     readings: Sequence[str] | None = None,
     notes: dict[int, str] | None = None,
     existing_figures_only: bool = False,
+    beyond: Sequence[tuple[Experiment, dict, str]] = (),
 ) -> str:
     """The report's markdown; figure links are relative to `report_path`'s directory.
 
@@ -325,6 +345,8 @@ def render_report(
     shown too, e.g. the longer learning phases that chose this one's.
     `readings` (default: all) are the readings reported; the first is shown in
     full, the others by the matrix, their claims and their key tables.
+    `beyond` are experiments of readings beyond the paper (with their rows and
+    their figures' directory relative to the report), in a section of their own.
     """
     chosen = [experiment.reading(n) for n in readings] if readings else experiment.readings
     chosen = list(chosen)
@@ -337,13 +359,16 @@ def render_report(
         "not edit by hand.",
         "",
     ]
-    parts += _what_was_run(experiment, rows, command)
+    stores = [*probes, *((e, r) for e, r, _ in beyond)]
+    parts += _what_was_run(experiment, rows, command, stores)
     parts += matrix_section(chosen, results)
     parts += effects_section(experiment, rows, chosen)
     for index, reading in enumerate(chosen):
         full = index == 0
         parts += _claims(reading, results[reading.name], full, notes or {})
-        parts += fresh_section(experiment, rows, reading, figures, suffix(experiment, reading))
+        tail = suffix(experiment, reading)
+        parts += arms_section(experiment, rows, reading, figures, tail)
+        parts += reward_section(experiment, rows, reading, figures, tail)
         parts += stages_section(experiment, rows, reading) if full else []
         if full:
             parts += _sigma(experiment, rows)
@@ -354,11 +379,13 @@ def render_report(
                 )
                 hours = f"{probe.protocol.learning_hours:g} h of learning, `{probe.name}`"
                 first = probe.reading()
-                parts += fresh_section(
+                parts += arms_section(
                     probe, rows_of, first, figures, suffix(probe, first), title=hours
                 )
+                parts += reward_section(probe, rows_of, first, figures, suffix(probe, first))
             parts += _memory(experiment, rows, figures)
         parts += _figures(experiment, figures, reading)
+    parts += beyond_section(list(beyond)) if beyond else []
     if existing_figures_only:  # figures made for some readings only: no broken links
         parts = [p for p in parts if not _missing_figure(p, report_path.parent)]
     return "\n".join(parts).rstrip() + "\n"

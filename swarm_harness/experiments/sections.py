@@ -2,10 +2,7 @@
 
 - the matrix: the seven claims by the readings, each cell the verdict with
   its key numbers;
-- learned minus fresh: per learning line, arena and robot count, the mean
-  over seeds of (pucks with learned tables - pucks with fresh tables), the
-  two arms of one seed paired (same world and robot state), with a 95 %
-  paired t confidence interval;
+- (the three evaluation arms and reward against deliveries: `arms`);
 - the stage statistics per method: C, P, C/(C+P) and the reward per stage;
 - each reading's effect against its base: per line, the mean change of the
   pucks over the points, and at how many points a two-sided Welch test
@@ -19,13 +16,12 @@ import math
 from swarm_harness.experiments.analysis import all_lines, label_of, line_points, line_rows
 from swarm_harness.experiments.claims import ClaimResult, check_claims
 from swarm_harness.experiments.schema import Experiment, Reading
-from swarm_harness.experiments.stats import ALPHA, greater, holm, paired_interval
+from swarm_harness.experiments.stats import ALPHA, greater, holm
 from swarm_harness.experiments.verdicts import table
 
 __all__ = [
     "claims_by_reading",
     "effects_section",
-    "fresh_section",
     "matrix_section",
     "stages_section",
 ]
@@ -79,57 +75,6 @@ def _overrides(reading: Reading) -> str:
         return ""
     scope = ", ".join(reading.applies_to) if reading.applies_to else "every method"
     return f" — sets {'; '.join(parts)} for {scope}."
-
-
-def _ci_cell(experiment, line, arena, robots, rows, reading) -> str:
-    found = line_rows(experiment, line, arena, robots, rows, reading)
-    pairs = [(r["pucks"], r["fresh_pucks"]) for r in found if r.get("fresh_pucks") is not None]
-    if not pairs:
-        return "–"
-    mean, low, high = paired_interval([a - b for a, b in pairs])
-    fresh = sum(b for _, b in pairs) / len(pairs)
-    share = f" ({100 * mean / fresh:+.0f} %)" if fresh else ""
-    if math.isnan(low):
-        return f"{mean:+.1f}{share}, n = 1"
-    return f"{mean:+.1f} [{low:+.1f}, {high:+.1f}]{share}"
-
-
-def fresh_section(
-    experiment: Experiment,
-    rows: dict,
-    reading: Reading,
-    figures: str,
-    tail: str,
-    title: str | None = None,
-) -> list[str]:
-    """Learned minus fresh per learning line, arena and robot count, with its figure.
-
-    `title` names the section (default: the reading's label)."""
-    counts = experiment.sweep.robots
-    body = []
-    for line in (line for line in all_lines(experiment) if line.learns):
-        for arena in experiment.sweep.arenas:
-            cells = [_ci_cell(experiment, line, arena, n, rows, reading) for n in counts]
-            if any(c != "–" for c in cells):
-                body.append([label_of(line, True, True), arena, *cells])
-    out = [
-        f"### Learned minus fresh tables ({title or reading.title})",
-        "",
-        "Pucks delivered in the evaluation with the learned tables minus with fresh "
-        "(untrained) tables, the two arms of each seed run from identical copies of the "
-        "world and robots at the end of the learning phase (paired by seed): mean "
-        "difference [95 % paired t confidence interval] (the difference as a share of the "
-        "fresh arm's mean).",
-        "",
-    ]
-    if not body:
-        return [*out, "No fresh-table evaluations in these results.", ""]
-    header = ["method", "arena"] + [f"{n} robots" for n in counts]
-    out += [table(header, body), ""]
-    for arena in experiment.sweep.arenas:
-        name = f"{experiment.name}_fresh_{arena}{tail}.png"
-        out.append(f"![learned vs fresh {arena}]({figures}/{name})")
-    return [*out, ""]
 
 
 def _number(form: str, point) -> str:

@@ -9,7 +9,13 @@ All tests compare the per-seed values of two groups of runs (scipy.stats):
   < margin; its p-value is the larger of the two one-sided p-values;
 - "A differs from B by more than the margin" (what contradicts sameness):
   the smaller of the two one-sided Welch tests beyond the margin, doubled
-  (Bonferroni over the two directions).
+  (Bonferroni over the two directions);
+- "learned tables beat fresh ones" (the arms of one seed paired): the
+  one-sided Wilcoxon signed-rank test on the per-seed differences
+  (`wilcoxon_greater`), with learning's share of the fresh-to-oracle gap and
+  its paired bootstrap interval (`share_interval`);
+- reward against deliveries: Spearman's rank correlation with an exact
+  permutation p-value up to 8 pairs (`spearman`).
 
 P-values of one claim are Holm-corrected over its points (`holm`) and read
 at `ALPHA`. Groups of fewer than two values give NaN (no test); two groups
@@ -20,11 +26,26 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from itertools import permutations
 
 import numpy as np
 from scipy import stats
 
-__all__ = ["ALPHA", "MARGIN", "beyond", "greater", "holm", "paired_interval", "tost"]
+__all__ = [
+    "ALPHA",
+    "MARGIN",
+    "beyond",
+    "greater",
+    "holm",
+    "paired_interval",
+    "share_interval",
+    "spearman",
+    "tost",
+    "wilcoxon_greater",
+]
+
+BOOTSTRAP = 10_000
+"""Resamples of the paired bootstrap (`share_interval`)."""
 
 ALPHA = 0.05
 """Family-wise significance level of each claim (after Holm's correction)."""
@@ -77,3 +98,66 @@ def paired_interval(
         return mean, math.nan, math.nan
     half = float(stats.t.ppf(0.5 + level / 2.0, d.size - 1) * d.std(ddof=1) / math.sqrt(d.size))
     return mean, mean - half, mean + half
+
+
+def wilcoxon_greater(differences: Sequence[float]) -> float:
+    """P-value of the one-sided Wilcoxon signed-rank test H1: the differences' median > 0
+    (scipy.stats.wilcoxon; exact without ties and zeros, zero differences dropped by
+    Wilcoxon's rule). NaN with fewer than two non-zero differences; 1.0 when all are 0."""
+    d = np.asarray(differences, dtype=float)
+    nonzero = d[d != 0.0]
+    if d.size >= 2 and nonzero.size == 0:
+        return 1.0
+    if nonzero.size < 2:
+        return math.nan
+    return float(stats.wilcoxon(nonzero, alternative="greater").pvalue)
+
+
+def _share(learned: np.ndarray, fresh: np.ndarray, oracle: np.ndarray) -> np.ndarray:
+    gap = oracle.mean(axis=-1) - fresh.mean(axis=-1)
+    gain = learned.mean(axis=-1) - fresh.mean(axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(gap != 0.0, gain / gap, np.nan)
+
+
+def share_interval(
+    learned: Sequence[float],
+    fresh: Sequence[float],
+    oracle: Sequence[float],
+    level: float = 0.95,
+    seed: int = 0,
+) -> tuple[float, float, float]:
+    """(share, low, high): learning's share of the gap, (mean learned - mean fresh) /
+    (mean oracle - mean fresh), and its percentile bootstrap interval, the seeds
+    resampled with their three arms together (paired). NaN bounds with fewer than two
+    seeds; resamples with no gap are left out."""
+    arms = [np.asarray(a, dtype=float) for a in (learned, fresh, oracle)]
+    share = float(_share(*arms))
+    n = arms[0].size
+    if n < 2:
+        return share, math.nan, math.nan
+    picks = np.random.default_rng(seed).integers(0, n, size=(BOOTSTRAP, n))
+    shares = _share(*(a[picks] for a in arms))
+    shares = shares[np.isfinite(shares)]
+    if shares.size == 0:
+        return share, math.nan, math.nan
+    low, high = np.quantile(shares, [0.5 - level / 2.0, 0.5 + level / 2.0])
+    return share, float(low), float(high)
+
+
+def spearman(x: Sequence[float], y: Sequence[float]) -> tuple[float, float]:
+    """(rho, two-sided p) of Spearman's rank correlation (scipy.stats.spearmanr; average
+    ranks for ties). The p-value is exact by permutation up to 8 pairs, else scipy's
+    t approximation. NaN with fewer than three pairs or a constant side."""
+    a, b = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if a.size < 3 or np.ptp(a) == 0.0 or np.ptp(b) == 0.0:
+        return math.nan, math.nan
+    result = stats.spearmanr(a, b)
+    rho = float(result.statistic)
+    if a.size > 8:
+        return rho, float(result.pvalue)
+    ra, rb = stats.rankdata(a), stats.rankdata(b)
+    shuffled = rb[np.array(list(permutations(range(a.size))))]  # (n!, n)
+    ca, cb = ra - ra.mean(), shuffled - rb.mean()
+    values = (cb @ ca) / np.sqrt((ca @ ca) * np.einsum("ij,ij->i", cb, cb))
+    return rho, float(np.mean(np.abs(values) >= abs(rho) - 1e-12))

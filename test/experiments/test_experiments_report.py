@@ -52,8 +52,10 @@ def make_rows(experiment, mean=paper_like, noise: float = 1.0) -> dict:
             curve=curve, wall_seconds=0.0, completed=9, total_c_s=9.0, total_p_s=45.0,
             c_fraction=9.0 / 54.0, mean_reward=0.5,
         )  # fmt: skip
-        if run.learns:  # learning adds 5 pucks, 4 or 6 by seed
-            row.update(fresh_pucks=pucks - 5 - (run.seed % 2) * 2 + 1, fresh_stages=12)
+        if run.learns:  # learning adds 5 pucks, 4 or 6 by seed; the oracle 10 over fresh
+            fresh = pucks - 5 - (run.seed % 2) * 2 + 1
+            row.update(fresh_pucks=fresh, fresh_stages=12, fresh_mean_reward=0.25)
+            row.update(oracle_pucks=fresh + 10, oracle_stages=12, oracle_mean_reward=0.75)
         rows.append(row)
     return index_rows(rows)
 
@@ -96,8 +98,9 @@ def test_missing_runs_are_not_run(experiment) -> None:
 def test_report_and_figures(experiment, tmp_path: Path) -> None:
     rows = make_rows(experiment)
     written = plot_all(experiment, rows, tmp_path / "img")
-    # 4 comparisons x 3 arenas, 3 learning-curve and 3 learned-vs-fresh figures, memory.
-    assert len(written) == 12 + 3 + 3 + 1
+    # 4 comparisons x 3 arenas, 3 learning-curve, 3 learned-vs-fresh and 3 reward
+    # figures, memory.
+    assert len(written) == 12 + 3 + 3 + 3 + 1
     assert all(path.stat().st_size > 10_000 for path in written)
     text = render_report(experiment, rows, tmp_path / "img", tmp_path / "r.md", "cmd")
     assert text.count("**agrees**") >= 7
@@ -156,8 +159,12 @@ def test_report_matrix_by_readings_fresh_and_stage_tables(experiment, tmp_path: 
     assert matrix.count("| **agrees** (") >= 7  # every claim, both readings
     assert "## The seven claims: heading vote" in text
     # learned - fresh is 4 or 6 by seed: seeds 0, 1, 2 give 4, 6, 4
-    assert "| Modular (Δ reward, vectorial actions) | arena1 | +4.7 [+1.8, +7.5]" in text
-    assert "paired t confidence interval" in text
+    modular = "| Modular (Δ reward, vectorial actions) | arena1 | 4 | 3 |"
+    row = next(line for line in text.splitlines() if line.startswith(modular))
+    # learned - fresh 4, 6, 4; oracle - fresh 10: a share of 4.7 / 10; Wilcoxon's smallest
+    # one-sided p with 3 seeds is 1/8
+    assert "| +4.7 [+1.8, +7.5] | 0.125 | +47 % [+40, +60] | too few seeds |" in row
+    assert "paired t interval" in text and "Wilcoxon signed-rank" in text
     assert "| C / (C + P) | 0.167 |" in text
     assert "paper_fresh_arena2.png" in text and "paper_fresh_arena2_heading.png" in text
     assert text.count("### Collision stages per method") == 1  # the first reading only
@@ -169,8 +176,11 @@ def test_a_probe_gets_its_learned_minus_fresh_table(experiment, tmp_path: Path) 
     text = render_report(
         experiment, rows, tmp_path / "img", tmp_path / "r.md", "cmd", probes=[(probe, rows)]
     )
-    section = text[text.index("### Learned minus fresh tables (12 h of learning, `long`)") :]
-    assert "| Modular (Δ reward, vectorial actions) | arena1 | +4.7 [+1.8, +7.5]" in section
+    section = text[
+        text.index("### Structure, learning and the bound (12 h of learning, `long`)") :
+    ]
+    assert "| Modular (Δ reward, vectorial actions) | arena1 | 4 | 3 |" in section
+    assert "| +4.7 [+1.8, +7.5] |" in section
 
 
 def test_each_readings_effect_against_its_base(experiment, tmp_path: Path) -> None:
@@ -236,3 +246,39 @@ def test_the_memory_table_matches_measured_bytes_to_the_variant_that_ran() -> No
     assert _measured(rows, "modular", "binary/fixed") == "804"
     assert _measured(rows, "modular", "extended") == "9,256"
     assert _measured(rows, "modular", "extended/fixed") == "–"
+
+
+def test_stores_without_the_oracle_say_so_and_name_their_versions(experiment, tmp_path) -> None:
+    rows = make_rows(experiment)
+    for index, row in enumerate(rows.values()):
+        row.update(code_version="abc" if index % 2 else "def", wall_seconds=1.5)
+    args = (experiment, rows, tmp_path / "img", tmp_path / "r.md", "c")
+    text = render_report(*args)
+    assert "predates the oracle arm" not in text
+    assert "`paper`: 729 rows, code versions `abc`, `def`, 1,094 s of work-item wall time" in text
+    for row in rows.values():
+        row.pop("oracle_pucks", None)
+    assert "predates the oracle arm" in render_report(*args)
+
+
+def test_reward_against_deliveries_per_point(experiment, tmp_path: Path) -> None:
+    rows = make_rows(experiment)
+    for row in rows.values():  # reward ranks the runs as their pucks do
+        row["mean_reward"] = row["pucks"] / 100.0
+    text = render_report(experiment, rows, tmp_path / "img", tmp_path / "r.md", "c")
+    section = text[text.index("### Reward against deliveries") :]
+    row = next(line for line in section.splitlines() if line.startswith("| arena1 | 28 |"))
+    # within modular: learned (reward = pucks / 100) and fresh (0.25) arms, 3 seeds
+    assert row.split(" | ")[2].startswith("+1.00 (p ")  # across the six methods
+
+
+def test_beyond_the_paper_section(experiment, tmp_path: Path) -> None:
+    from swarm_harness.experiments.beyond import beyond_section
+
+    rows = make_rows(experiment)
+    text = "\n".join(beyond_section([(experiment, rows, "img")]))
+    assert "**These readings are not the paper's**" in text
+    line = next(
+        x for x in text.splitlines() if x.startswith("| default | 12 h | Modular | arena1 | 28 |")
+    )
+    assert "| +47 % [+40, +60] | too few seeds | (reference) |" in line

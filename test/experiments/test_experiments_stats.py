@@ -55,3 +55,15 @@ def test_judge(p_for: list[float], p_against: list[float], verdict: str) -> None
     checks = [Check(str(i), f, a) for i, (f, a) in enumerate(zip(p_for, p_against, strict=True))]
     assert judge(checks)[0] == verdict
     assert judge([])[0] == "not run"
+
+
+def test_wilcoxon_share_and_spearman() -> None:
+    from swarm_harness.experiments.stats import share_interval, spearman, wilcoxon_greater
+
+    assert wilcoxon_greater([1, 2, 3, 4, 5]) == 1 / 32  # exact: all 32 sign patterns
+    assert wilcoxon_greater([0, 0, 0]) == 1.0 and math.isnan(wilcoxon_greater([1]))
+    share, low, high = share_interval([5, 6, 7], [1, 2, 3], [9, 10, 11])
+    assert share == 0.5 and math.isclose(low, 0.5) and math.isclose(high, 0.5)
+    rho, p = spearman([1, 2, 3, 4, 5, 6], [2, 1, 4, 3, 6, 5])
+    assert math.isclose(rho, 29 / 35) and math.isclose(p, 42 / 720)  # exact permutation
+    assert math.isnan(spearman([1, 1, 1], [1, 2, 3])[0])

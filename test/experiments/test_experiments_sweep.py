@@ -90,6 +90,7 @@ def test_end_to_end_results_figures_report(
         "tiny_fresh_arena1.png",
         "tiny_memory.png",
         "tiny_methods_arena1.png",
+        "tiny_reward_vs_pucks_arena1.png",
         "tiny_rewards_arena1.png",
     ]
     args = ["report", str(reference), "--figures", str(figures), "--output", str(report)]
@@ -99,10 +100,11 @@ def test_end_to_end_results_figures_report(
     assert "### Claim 7" in text and "img/tiny_methods_arena1.png" in text
     # Claims needing arenas or methods this sweep did not run say so.
     assert "**not run**" in text
-    assert "## The claims by the readings" in text and "### Learned minus fresh" in text
-    fresh = text[text.index("### Learned minus fresh") : text.index("### Collision stages")]
+    assert "## The claims by the readings" in text and "### Structure, learning and" in text
+    fresh = text[text.index("### Structure, learning and") : text.index("### Reward against")]
     assert "| Modular (Δ reward, vectorial actions) | arena1 | " in fresh
     assert "Random" not in fresh  # no fresh arm for the fixed methods
+    assert "predates the oracle arm" not in fresh  # this store has the oracle arm
     # Per reading: a reading the experiment does not have is a one-line error.
     assert main(["plots", str(reference), "--figures", str(figures), "--reading", "nope"]) == 2
     assert main([*args, "--reading", "default"]) == 0
