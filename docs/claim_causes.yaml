@@ -1,7 +1,10 @@
 # The measured cause of each claim that does not agree under any reading of
 # config/experiments/readings.yaml, written from results/readings,
-# results/learning_half_hour, results/learning_12h and bench/oracle_council.py
-# (2026-12-16, Intel Xeon, 2 cores). `report --notes docs/claim_causes.yaml`
+# results/learning_half_hour, results/learning_12h (2026-12-16, Intel Xeon, 2
+# cores) and results/beyond (issue 23, 2026-12-22). A gain is called learned
+# only where learned tables beat fresh ones from the same world state by the
+# one-sided Wilcoxon signed-rank test (seeds paired, alpha 0.05; the report's
+# "Structure, learning and the bound" tables); 3 seeds are too few for it. `report --notes docs/claim_causes.yaml`
 # prints each beside its claim in docs/reproduction.md. Rewrite it when the
 # results change: it is the one hand-written part of that report.
 1: >-
@@ -15,26 +18,44 @@
   window's "free sector closest to the heading" keeps its robots on course
   (P per stage 1.49 s against 1.29-1.30 s).
 2: >-
-  R-learning learns its reward, and its reward does not track deliveries. After
-  the paper's 12 h (arena 1, 28 robots, defaults, results/learning_12h) its
-  learned tables raise the mean stage reward from -3.47 (fresh tables, same
-  world state) to -1.44 and cut C/(C+P) from 0.66 to 0.53, yet deliver 94
-  fewer pucks (learned minus fresh -94 [-138, -50]; 848 against 942). In the
-  readings sweep R-learning is 212-415 pucks behind dynamic window at 28 robots
-  under every reading but the foot-bot body, where all methods jam (R-learning
-  9 behind, inconclusive).
+  R-learning learns its reward, and its reward does not track deliveries.
+  Learned against fresh tables from the same world state (readings sweep,
+  defaults, 0.25 h, 5 seeds): fresh > learned at 28 robots in arena 1 (-50
+  [-81, -18] pucks, all five seeds down: Wilcoxon p = 0.031) and arena 2 (-30
+  [-41, -20]); learned > fresh only at 12 robots in arenas 1 and 3 (+24 [+6,
+  +42], +33 [-5, +72]; p = 0.031). After the paper's 12 h (results/learning_12h,
+  3 seeds, too few for the test) the learned tables raise the mean stage reward
+  from -3.47 to -1.44 and deliver 94 fewer pucks (-94 [-138, -50], paired t).
+  Within R-learning's runs at arena 1 / 28 robots stage reward and pucks rank
+  oppositely (Spearman rho = -0.92 over its learned and fresh arms, p < 0.001),
+  and across the six methods the reward does not rank deliveries (rho = -0.03,
+  p = 1.00; dynamic window delivers most with one of the lowest rewards). In
+  the readings sweep R-learning is 212-415 pucks behind dynamic window at 28
+  robots under every reading but the foot-bot body, where all methods jam
+  (R-learning 9 behind, inconclusive).
 3: >-
-  Under the default clear vote (sector) a blocked learner holds only m/8 of the
-  council's mass (m blocked sensors), so even a perfect learner cannot steer the
-  robot: bench/oracle_council.py gives every blocked learner dynamic window's
-  own choice and the modular method then delivers 248 pucks at 8 robots and 546
-  at 28 (arena 1, 3 seeds, 10 min) against dynamic window's 280 and 834 (random
-  239 and 474). Under the heading reading the same bound is 278 and 867 and the
-  learned tables deliver 274 and 789, and the claim partly agrees
-  (defaults + clear vote = heading: modular -23..+1 % of dynamic window). The
-  low end of previous + clear vote = heading (-71 %) is arena 2 at 28 robots,
-  where the delta reward's learned tables jam the corner: 49 pucks learned
-  against 255 with fresh tables.
+  Where the claim partly agrees, the council's structure does it, not
+  learning. Under `council.clear_vote: heading` modular comes within 3-9 % of
+  dynamic window in arena 1 (defaults + clear vote = heading: 389 and 790
+  pucks at 12 and 28 robots against 425 and 819), but fresh tables from the
+  same world state deliver as much (397 and 784): learned minus fresh -8.4
+  [-14.6, -2.2] (fresh > learned by the Wilcoxon test) and +6.4 [-30.1, +42.9]
+  (p = 0.31), and with the delta reward learned beats fresh at no point of
+  arenas 1-3 under that reading. Under the default vote (sector) a blocked
+  learner holds m/8 of the council's mass, so even a perfect one moves the
+  robot little: the oracle arm (every blocked learner votes dynamic window's
+  choice; results/beyond, arena 1, 0.5 h, 10 seeds, 20 min) delivers 687 and
+  1079 pucks at 12 and 28 robots against 664 and 952 with fresh and 662 and
+  939 with learned tables (learning's share -9 % [-155, +50] and -10 % [-21,
+  -1]), and dynamic window 840 and 1652. Beyond the paper, a task-aligned
+  progress reward makes learning count (learned beats fresh at 28 robots, +55
+  [+42, +68], p < 0.001, 42 % of the gap to the oracle) and a
+  confidence-weighted council raises the bound to 759 and 1356, yet no
+  reading brings modular within 15 % of dynamic window at these points (the
+  report's "Beyond the paper"). The low end of previous + clear vote = heading
+  (-71 %) is arena 2 at 28 robots, where the delta reward's learned tables jam
+  the corner: 49 pucks learned against 255 fresh (-206 [-222, -190], fresh >
+  learned).
 5: >-
   Of its three parts, "dynamic window ahead of modular in arena 3" agrees
   (+12..+60 %), "modular ahead of random" is within -2..+5 % (inconclusive with
@@ -52,19 +73,25 @@
 6: >-
   Modular keeps its performance (omega / delta 0.96-1.07 at the defaults, 8 of
   9 points equivalent), but R-learning does not fall: omega / delta 0.85-1.06 at
-  the defaults, and "falls" disagrees under every reading. Learning moves R-learning's deliveries little and rather down
-  (learned minus fresh at 28 robots, arena 1: -50 [-81, -18] pucks with delta,
-  -5 [-26, +17] with omega), so the reward it learns from cannot make it fall
-  sharply; the two rewards also rank a stage alike (delta = P - C - 2(n - 1) C
-  for n robots in the collision, omega = P - C).
+  the defaults, and "falls" disagrees under every reading. Learning does not
+  raise R-learning's deliveries at 28 robots with either reward (arena 1,
+  defaults: learned minus fresh -50 [-81, -18] pucks with delta, fresh >
+  learned by the Wilcoxon test; -5 [-26, +17] with omega, p = 0.78), so the
+  reward it learns from cannot make it fall sharply: what both deliver is the
+  structure's (fresh tables 477 and 457). The two rewards also rank a stage
+  alike (delta = P - C - 2(n - 1) C for n robots in the collision, omega = P -
+  C).
 7: >-
   The algorithmic set holds dynamic window, the best single method here:
   R-learning over Repel, Dynamic Window and Aggression is ahead of vectorial
   R-learning at 6 of 9 points at the defaults (by 2-52 %; the other 3 within
   noise), and the claim disagrees under every reading (vectorial ahead by at
-  most 7 % at a point, algorithmic by up to 35-64 %).
-  Its fresh tables, an even mixture of the three algorithms, deliver more still:
-  learned minus fresh -193 [-228, -158] pucks at 28 robots in arena 1 after
-  0.25 h and -513 [-626, -401] after 12 h, while learning raises its stage
-  reward (-2.64 fresh, -1.22 learned at 12 h): the same misalignment of reward
-  and deliveries as in claim 2.
+  most 7 % at a point, algorithmic by up to 35-64 %). That advantage is the
+  action set's, not learning's: its fresh tables, an even mixture of the three
+  algorithms, deliver more than its learned ones (learned minus fresh -193
+  [-228, -158] pucks at 28 robots in arena 1 after 0.25 h, fresh > learned by
+  the Wilcoxon test; -442 [-471, -413] after 0.5 h; -513 [-626, -401] after
+  12 h, 3 seeds), while learning raises its stage reward (-2.64 fresh, -1.22
+  learned at 12 h): within its runs at arena 1 / 28 robots reward and pucks
+  rank oppositely (Spearman rho = -0.90, p < 0.001), the misalignment of claim
+  2.

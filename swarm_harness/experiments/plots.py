@@ -215,7 +215,7 @@ def fresh_figure(
             axes.grid(alpha=0.3)
         figure.legend(loc="lower center", ncol=3, fontsize=7)
         figure.suptitle(
-            f"Learned vs fresh tables, {ARENA_NAMES.get(arena, arena)}; learning "
+            f"Learned vs fresh tables vs oracle, {ARENA_NAMES.get(arena, arena)}; learning "
             f"{experiment.protocol.learning_hours:g} h{_subtitle(reading)}",
             fontsize=10,
         )
