@@ -234,6 +234,7 @@ class ModularMethod(Method):
                 exact=variant == "fixed",
             )
             for state, per in STATES_PER_SENSOR.items()
+            if variant != "fixed" or state != "kind"  # kind: the float learner only
         }
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
@@ -242,6 +243,8 @@ class ModularMethod(Method):
         ucb = config.ucb
         self.fixed = None
         if ucb.arithmetic == "fixed":
+            if config.method.state == "kind":  # beyond the paper: the float learner only
+                raise ValueError("method.state 'kind' runs with ucb.arithmetic 'float' only")
             from .fixedpoint.modular import FixedModular
 
             self.fixed = FixedModular(config, robots)

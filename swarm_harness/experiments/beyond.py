@@ -14,7 +14,7 @@ from __future__ import annotations
 from swarm_harness.experiments.analysis import all_lines, label_of, line_rows
 from swarm_harness.experiments.arms import ARMS_TEXT, arm_point, share_cell
 from swarm_harness.experiments.schema import Experiment, Reading
-from swarm_harness.experiments.stats import ALPHA, MARGIN, paired_interval, tost
+from swarm_harness.experiments.stats import ALPHA, MARGIN, holm, paired_interval, tost
 from swarm_harness.experiments.verdicts import fmt, fmt_p, table
 
 __all__ = ["beyond_section"]
@@ -48,10 +48,11 @@ def _against_window(experiment, arena, n, rows, reading, learned) -> str:
     return f"{100 * (learned.mean / mean - 1):+.0f} % (TOST p {fmt_p(p)}: {same})"
 
 
-def _rows_of(experiment: Experiment, rows: dict, reading: Reading) -> list[list[str]]:
+def _rows_of(experiment: Experiment, rows: dict, reading: Reading) -> tuple[list, list]:
+    """The table's rows of `reading` and their Wilcoxon p-values (learned > fresh)."""
     reference = experiment.readings[0]
     hours = f"{experiment.protocol.learning_hours:g} h"
-    body = []
+    body, pvalues = [], []
     for line in (line for line in all_lines(experiment) if line.learns):
         for arena in experiment.sweep.arenas:
             for n in experiment.sweep.robots:
@@ -60,6 +61,7 @@ def _rows_of(experiment: Experiment, rows: dict, reading: Reading) -> list[list[
                 if arms is None:
                     continue
                 mean, low, high = arms.difference
+                pvalues.append(arms.p_greater)
                 body.append(
                     [
                         reading.title,
@@ -79,7 +81,7 @@ def _rows_of(experiment: Experiment, rows: dict, reading: Reading) -> list[list[
                         _against_window(experiment, arena, n, rows, reading, arms.learned),
                     ]
                 )
-    return body
+    return body, pvalues
 
 
 def beyond_section(items: list[tuple[Experiment, dict, str]]) -> list[str]:
@@ -108,23 +110,26 @@ def beyond_section(items: list[tuple[Experiment, dict, str]]) -> list[str]:
         for r in readings.values()
     ]
     out.append("")
-    body = []
+    body, pvalues = [], []
     for name in readings:
         for experiment, rows, _ in items:
             names = [r.name for r in experiment.readings]
             if name in names:
-                body += _rows_of(experiment, rows, experiment.reading(name))
+                found, ps = _rows_of(experiment, rows, experiment.reading(name))
+                body, pvalues = body + found, pvalues + ps
     if not body:
         return [*out, "No runs of these experiments have finished.", ""]
     header = ["reading", "learning", "method", "arena", "robots", "seeds", "fresh"]
     header += ["learned", "oracle", "learned - fresh", "Wilcoxon p", "learning's share"]
     header += ["verdict", "against the defaults", "learned vs dynamic window"]
     wins = sum(row[12] == "learned > fresh" for row in body)
+    held = sum(p < ALPHA for p in holm(pvalues))
     out += [
         table(header, body),
         "",
         f"Learned beats fresh (one-sided Wilcoxon, alpha = {ALPHA:g}, per point) at {wins} "
-        f"of {len(body)} reading-point-duration cells.",
+        f"of {len(body)} cells (reading x learning time x point); Holm-corrected over the "
+        f"{len(body)} cells, at {held}.",
         "",
     ]
     for experiment, _, figures in items:

@@ -78,7 +78,7 @@ def _what_was_run(
     done = [run for run in runs if run.run_id in rows or run.legacy_id in rows]
     legacy = legacy_rows(experiment, rows)
     learning = [run for run in done if run.learns]
-    steps = sum(run.robot_steps for run in done)
+    steps = sum(_steps(run, rows) for run in done)
     sweep, protocol = experiment.sweep, experiment.protocol
     seeds = sweep.seeds.values()
     out = [
@@ -127,6 +127,13 @@ def _what_was_run(
             'out, and a claim that needs them says "not run".'
         )
     return [*out, ""]
+
+
+def _steps(run, rows: dict) -> int:
+    """The robot-steps `run` took: without the oracle arm in a store made before it."""
+    row = rows.get(run.run_id) or rows.get(run.legacy_id) or {}
+    missing = run.learns and row.get("oracle_pucks") is None
+    return run.robot_steps - (run.robots * run.evaluation_ticks if missing else 0)
 
 
 def _versions(done, rows: dict) -> str:
