@@ -37,6 +37,9 @@ class TickSettings:
     extended: bool
     """The per-sensor states are extended (a per-sensor method with ``method.state:
     extended``)."""
+    kind: bool
+    """The per-sensor states tell a robot from a wall (``method.state: kind``, beyond the
+    paper: docs/model.md)."""
     turn_limit: float
     """Heading error above which the robot turns in place, rad."""
     wander_p: float
@@ -62,6 +65,7 @@ class TickSettings:
             end_when_clear=enc.AVOIDANCE_END.code(av.end) == enc.END_CLEAR,
             c_until_free=enc.COLLISION_ENDS.code(av.collision_ends) == enc.C_ENDS_FORAGING,
             extended=per_sensor and state == enc.STATE_EXTENDED,
+            kind=per_sensor and state == enc.STATE_KIND,
             turn_limit=np.radians(fc.turn_in_place_deg),
             wander_p=fc.wander_turn_probability,
             wander_turn=np.radians(fc.wander_max_turn_deg),

@@ -47,7 +47,13 @@ from .methods.base import StageInput, make_method
 from .records import Decisions, StageCounters
 from .rng import RobotStreams
 from .stages import StageBook
-from .states import binary_states, extended_states, full_state, robots_in_collision
+from .states import (
+    binary_states,
+    extended_states,
+    full_state,
+    kind_states,
+    robots_in_collision,
+)
 
 if LED_CARRYING != LED_SEARCHING + 1:  # _control adds `carrying` to LED_SEARCHING
     raise RuntimeError("swarm_rl.robot assumes LED carrying = searching + 1")
@@ -349,10 +355,22 @@ class RobotBatch:
         cfg = self.config
         bl = block[rows]
         heading_nb = np.asarray(obs.neighbour_heading)[rows].astype(np.float32).astype(float)
-        extended = self.settings.extended
-        sensor_state = extended_states(bl, heading_nb) if extended else binary_states(bl)
+        s = self.settings
+        if s.kind:
+            wall = (ranges[rows] <= s.radius) & (kinds[rows] == KIND_WALL)
+            sensor_state = kind_states(bl, wall)
+        elif s.extended:
+            sensor_state = extended_states(bl, heading_nb)
+        else:
+            sensor_state = binary_states(bl)
         full = full_state(bl)
-        previous = self.book.close(rows, tick, full, self.method, self.learning)
+        book = self.book
+        xy = np.asarray(obs.pose)[rows, :2] if book.tracks_progress else None
+        progress = book.progress(rows, xy) if xy is not None else None
+        previous = book.close(rows, tick, full, self.method, self.learning, progress)
+        if xy is not None:  # the course held as the stage begins, before it is replaced
+            target = self.foraging.target[rows]
+            book.mark_course(rows, xy, np.where(carrying[rows], home[rows], target))
         stage_in = StageInput(rows, bl, sensor_state, full, u[rows, 2:6])
         if self.method.uses_surroundings:
             stage_in.ranges = ranges[rows]

@@ -52,6 +52,7 @@ class ModularMethod(Method):
                 exact=variant == "fixed",
             )
             for state, per in STATES_PER_SENSOR.items()
+            if variant != "fixed" or state != "kind"  # kind: the float learner only
         }
 
     def __init__(self, config: RobotConfig, robots: int) -> None:
@@ -60,6 +61,17 @@ class ModularMethod(Method):
         ucb = config.ucb
         self.fixed = None
         if ucb.arithmetic == "fixed":
+            beyond = {  # the readings beyond the paper: the float learner only
+                "method.state": config.method.state == "kind",
+                "reward.kind": config.reward.kind == "progress",
+                "council.blocked_weight": config.council.blocked_weight == "confidence",
+            }
+            for key, asked in beyond.items():
+                if asked:
+                    raise ValueError(
+                        f"{key}: this reading beyond the paper runs with ucb.arithmetic "
+                        "'float' only"
+                    )
             from ..fixedpoint.modular import FixedModular
 
             self.fixed = FixedModular(config, robots)
@@ -74,6 +86,14 @@ class ModularMethod(Method):
         self.clear_votes = council.clear_votes(encodings.CLEAR_VOTE.code(cc.clear_vote))
         self.per_time = not rewards.is_rate(config.reward)
         self.credit = encodings.CREDIT.code(cc.credit)
+        # readings beyond the paper (docs/model.md): which learners are asked, their weight
+        self.asks_walls = config.method.state == "kind"
+        self.confidence = config.council.blocked_weight == "confidence"
+
+    def compiled_tick(self) -> int | None:
+        # the readings beyond the paper have no compiled stage: they run the numpy one
+        beyond = self.fixed is None and (self.asks_walls or self.confidence)
+        return None if beyond or self.config.reward.kind == "progress" else self.tick_kernel
 
     def set_dt(self, dt: float) -> None:
         super().set_dt(dt)
@@ -96,7 +116,8 @@ class ModularMethod(Method):
         # a clear sensor's learner recommends its own direction (paper Section 4.1);
         # only the blocked sensors' learners are asked (the others' answers are unused)
         votes = np.repeat(self.clear_votes, len(stage.rows), axis=0)
-        robot, sensor = stage.block.nonzero()
+        asked = stage.sensor_state > 0 if self.asks_walls else stage.block
+        robot, sensor = asked.nonzero()
         if robot.size:
             votes[robot, sensor] = self.learner.choose(
                 stage.rows[robot],
@@ -105,10 +126,19 @@ class ModularMethod(Method):
                 greedy=not learning,
                 learners=sensor,
             )
-        dist = council.distribution(votes, self.kernel)
+        if self.confidence:
+            dist = council.weighted_distribution(votes, self.kernel, self._weights(stage, asked))
+        else:
+            dist = council.distribution(votes, self.kernel)
         action = council.sample(dist, stage.uniforms[:, 3])
         heading = actions.vectorial_heading(action)
         return Choice(action, heading, dist, np.ones(len(action), dtype=bool), votes)
+
+    def _weights(self, stage: StageInput, asked: np.ndarray) -> np.ndarray:
+        """The council's confidence weights (M, 8) of the asked learners' votes."""
+        counts = self.learner.counts[stage.rows[:, None], np.arange(SENSORS), stage.sensor_state]
+        seen = np.add.reduce(counts, axis=2)
+        return council.confidence_weights(asked, seen, self.config.council.confidence_stages)
 
     def learn(self, done: Transition) -> None:
         if self.fixed is not None:
