@@ -8,10 +8,11 @@
 #ifndef SWARM_CODES_H
 #define SWARM_CODES_H
 
-/* reward.kind: the stage reward. */
+/* reward.kind: the stage reward (progress: beyond the paper, float and numpy only). */
 #define SL_REWARD_DELTA 0
 #define SL_REWARD_OMEGA 1
 #define SL_REWARD_EI 2
+#define SL_REWARD_PROGRESS 3
 /* ucb.bonus_scale: the bonus's scale, the reward rates' range or twice their std. */
 #define SL_BONUS_RANGE 0
 #define SL_BONUS_STD 1

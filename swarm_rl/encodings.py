@@ -81,8 +81,13 @@ class Encoding:
         return self.names[code]
 
 
-REWARD = Encoding("reward.kind", ("delta", "omega", "ei"), "REWARD", "the stage reward.")
-REWARD_DELTA, REWARD_OMEGA, REWARD_EI = range(len(REWARD.names))
+REWARD = Encoding(
+    "reward.kind",
+    ("delta", "omega", "ei", "progress"),
+    "REWARD",
+    "the stage reward (progress: beyond the paper, float and numpy only).",
+)
+REWARD_DELTA, REWARD_OMEGA, REWARD_EI, REWARD_PROGRESS = range(len(REWARD.names))
 
 BONUS_SCALE = Encoding(
     "ucb.bonus_scale",
@@ -118,11 +123,11 @@ SIGMA_DEG, SIGMA_STEP = range(len(SIGMA_UNIT.names))
 
 STATE = Encoding(
     "method.state",
-    ("binary", "extended"),
+    ("binary", "extended", "kind"),
     "STATE",
-    "the per-sensor states, binary (2 per learner) or extended (9).",
+    "the per-sensor states, binary (2 per learner), extended (9) or kind (3, beyond the paper).",
 )
-STATE_BINARY, STATE_EXTENDED = range(len(STATE.names))
+STATE_BINARY, STATE_EXTENDED, STATE_KIND = range(len(STATE.names))
 
 AVOIDANCE_END = Encoding(
     "avoidance.end",

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .config import RewardConfig
-from .encodings import REWARD, REWARD_DELTA, REWARD_EI, REWARD_OMEGA
+from .encodings import REWARD, REWARD_DELTA, REWARD_EI, REWARD_OMEGA, REWARD_PROGRESS
 
 REWARDS = REWARD.names
 
@@ -41,9 +41,20 @@ def ei(c: np.ndarray, p: np.ndarray) -> np.ndarray:
     return np.divide(c, total, out=np.zeros_like(total, dtype=float), where=total > 0)
 
 
-def reward(config: RewardConfig, c: np.ndarray, p: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The configured reward of stages (M,) from C, P (M,) s and n (M,)."""
+def reward(
+    config: RewardConfig,
+    c: np.ndarray,
+    p: np.ndarray,
+    n: np.ndarray,
+    progress: np.ndarray | None = None,
+) -> np.ndarray:
+    """The configured reward of stages (M,) from C, P (M,) s, n (M,) and, for the
+    progress reward, the stages' progress along the course (M,) m."""
     kind = REWARD.code(config.kind)
+    if kind == REWARD_PROGRESS:
+        if progress is None:
+            raise ValueError("the progress reward needs the stages' progress")
+        return progress
     if kind == REWARD_DELTA:
         return delta(c, p, n, config.alpha, config.beta)
     if kind == REWARD_OMEGA:

@@ -59,6 +59,10 @@ HYBRID = [
     {"method.name": "r_learning"},
     {"method.name": "q_learning_ct", "reward.kind": "omega"},
     {"method.name": "r_learning_algorithmic"},
+    # the readings beyond the paper: the one-pass kernels do not implement them
+    {"reward.kind": "progress"},
+    {"council.blocked_weight": "confidence"},
+    {"method.state": "kind", "council.clear_vote": "heading"},
 ]
 
 
