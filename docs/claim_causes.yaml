@@ -47,12 +47,14 @@
   choice; results/beyond, arena 1, 0.5 h, 10 seeds, 20 min) delivers 687 and
   1079 pucks at 12 and 28 robots against 664 and 952 with fresh and 662 and
   939 with learned tables (learning's share -9 % [-155, +50] and -10 % [-21,
-  -1]), and dynamic window 840 and 1652. Beyond the paper, a task-aligned
-  progress reward makes learning count (learned beats fresh at 28 robots, +55
-  [+42, +68], p < 0.001, 42 % of the gap to the oracle) and a
-  confidence-weighted council raises the bound to 759 and 1356, yet no
-  reading brings modular within 15 % of dynamic window at these points (the
-  report's "Beyond the paper"). The low end of previous + clear vote = heading
+  -1]), and dynamic window 840 and 1652; after 2 h the same picture (oracle
+  692 and 1067, learned 674 and 947, fresh 659 and 943). Beyond the paper, a
+  task-aligned progress reward makes learning count (learned beats fresh at
+  28 robots, +55 [+42, +68] after 0.5 h, p < 0.001, 42 % of the gap to the
+  oracle; +20 [+4, +36] after 2 h, p = 0.004) and a confidence-weighted council
+  raises the bound to 759 and 1356 (its learners do not reach it), yet no
+  reading brings modular within 15 % of dynamic window at these points
+  (-20..-45 %; the report's "Beyond the paper"). The low end of previous + clear vote = heading
   (-71 %) is arena 2 at 28 robots, where the delta reward's learned tables jam
   the corner: 49 pucks learned against 255 fresh (-206 [-222, -190], fresh >
   learned).

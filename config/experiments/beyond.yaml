@@ -8,10 +8,11 @@
 #   python -m swarm_harness.experiments run config/experiments/beyond.yaml \
 #       --out results/beyond/half_hour --protocol.learning_hours 0.5 --workers 2
 #   python -m swarm_harness.experiments run config/experiments/beyond.yaml \
-#       --out results/beyond/two_hours --sweep.seeds.count 5 --workers 2
-# (the 2 h run has 5 seeds: the machine time of issue 23 ran out for 10)
+#       --out results/beyond/two_hours --workers 2
+# (results/beyond/two_hours was run in two steps, 5 seeds at 28 robots first,
+# then the rest: its rows carry two code versions, with the same robot code.)
 # The beyond readings run on the hybrid path (the one-pass kernel does not
-# implement them); about 35 minutes of 2 busy cores for 0.5 h, 90 for 2 h.
+# implement them); 0.5 h took 32 minutes of 2 busy cores, 2 h about 30.
 name: beyond
 description: >-
   Readings beyond the paper, learned vs fresh tables vs the oracle bound
