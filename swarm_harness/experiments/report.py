@@ -66,7 +66,8 @@ def store_line(experiment: Experiment, rows: dict) -> str:
     wall = sum(float(r.get("wall_seconds") or 0.0) for r in values)
     named = ", ".join(f"`{v}`" for v in versions) or "none"
     return (
-        f"`{experiment.name}`: {len(values)} rows, code version{'s' * (len(versions) > 1)} "
+        f"`{experiment.name}` ({experiment.protocol.learning_hours:g} h of learning): "
+        f"{len(values)} rows, code version{'s' * (len(versions) > 1)} "
         f"{named}, {wall:,.0f} s of work-item wall time (the rows' wall_seconds summed)"
     )
 

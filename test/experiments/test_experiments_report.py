@@ -255,7 +255,7 @@ def test_stores_without_the_oracle_say_so_and_name_their_versions(experiment, tm
     args = (experiment, rows, tmp_path / "img", tmp_path / "r.md", "c")
     text = render_report(*args)
     assert "predates the oracle arm" not in text
-    assert "`paper`: 729 rows, code versions `abc`, `def`, 1,094 s of work-item wall time" in text
+    assert "`paper` (12 h of learning): 729 rows, code versions `abc`, `def`, 1,094 s" in text
     for row in rows.values():
         row.pop("oracle_pucks", None)
     assert "predates the oracle arm" in render_report(*args)
