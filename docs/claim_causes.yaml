@@ -96,4 +96,6 @@
   12 h, 3 seeds), while learning raises its stage reward (-2.64 fresh, -1.22
   learned at 12 h): within its runs at arena 1 / 28 robots reward and pucks
   rank oppositely (Spearman rho = -0.90, p < 0.001), the misalignment of claim
-  2.
+  2. Its oracle (always Dynamic Window; results/learning_half_hour_arms, 0.5 h,
+  28 robots) delivers 1663 pucks against 1751 for the fresh mixture, so the
+  even mixture beats the best single algorithm there.

@@ -155,7 +155,9 @@ ARMS_TEXT = (
     "per-seed differences (scipy.stats.wilcoxon, exact without ties; per point, not "
     "corrected over points); *learning's share* = (learned - fresh) / (oracle - fresh), "
     "[95 % paired bootstrap percentile interval, seeds resampled with their three arms, "
-    "10,000 resamples]. A gain is called learned only where the test finds learned > "
+    '10,000 resamples; resamples without a gap left out; "–" where the oracle does '
+    "not deliver more than fresh tables, so there is no gap to share]. A gain is called "
+    "learned only where the test finds learned > "
     f"fresh at alpha = {ALPHA:g}; fresh > learned: the same test the other way; *too few "
     "seeds*: with 4 seeds or fewer the test cannot reach alpha (its smallest p is 2^-n)."
 )

@@ -130,15 +130,19 @@ def share_interval(
     """(share, low, high): learning's share of the gap, (mean learned - mean fresh) /
     (mean oracle - mean fresh), and its percentile bootstrap interval, the seeds
     resampled with their three arms together (paired). NaN bounds with fewer than two
-    seeds; resamples with no gap are left out."""
+    seeds; resamples with no gap are left out. All NaN where the oracle's mean is not
+    above fresh's (no gap to share)."""
     arms = [np.asarray(a, dtype=float) for a in (learned, fresh, oracle)]
+    if not arms[2].mean() > arms[1].mean():
+        return math.nan, math.nan, math.nan
     share = float(_share(*arms))
     n = arms[0].size
     if n < 2:
         return share, math.nan, math.nan
     picks = np.random.default_rng(seed).integers(0, n, size=(BOOTSTRAP, n))
     shares = _share(*(a[picks] for a in arms))
-    shares = shares[np.isfinite(shares)]
+    gap = arms[2][picks].mean(axis=1) - arms[1][picks].mean(axis=1)
+    shares = shares[np.isfinite(shares) & (gap > 0.0)]
     if shares.size == 0:
         return share, math.nan, math.nan
     low, high = np.quantile(shares, [0.5 - level / 2.0, 0.5 + level / 2.0])
