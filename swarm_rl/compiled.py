@@ -42,7 +42,6 @@ from . import encodings as enc
 from .records import Decisions
 
 if TYPE_CHECKING:
-    from .config import RobotConfig
     from .robot import RobotBatch
 
 CORES = ("auto", "compiled", "python")
@@ -53,17 +52,6 @@ def one_pass(batch: RobotBatch) -> bool:
     """Whether `batch`'s method has a branch in the whole-tick kernels under its settings
     (`Method.compiled_tick`: modular, float or fixed arithmetic, random, dynamic window)."""
     return batch.method.compiled_tick() is not None
-
-
-def beyond_kernels(config: RobotConfig) -> bool:
-    """Whether `config` asks for a setting the one-pass kernel does not implement (the
-    readings beyond the paper: the progress reward, kind states, confidence weights);
-    such a batch runs on the hybrid path."""
-    return (
-        config.reward.kind not in ("delta", "omega", "ei")
-        or config.method.state not in ("binary", "extended")
-        or config.council.blocked_weight != "share"
-    )
 
 
 def select(batch: RobotBatch, core: str) -> OnePassCore | TwoPassCore | None:
