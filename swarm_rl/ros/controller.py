@@ -38,6 +38,7 @@ import secrets
 from pathlib import Path
 from typing import Any
 
+from rclpy.exceptions import NameValidationException
 from rclpy.node import Node
 from swarm_msgs.msg import Announce, DecisionRecord, RobotCommand, RobotObservation
 
@@ -157,6 +158,9 @@ class ControllerNode(Node):
 
     def _robot_id(self, given: int | None) -> int:
         from_ns = topics.robot_from_namespace(self.get_namespace())
+        if from_ns is not None and from_ns >= 2**31:  # issue 25: it overflowed in rclpy
+            raise ConfigError(f"controller: namespace {self.get_namespace()}: robot ids are "
+                              f"below 2^31 (the messages' uint32, a parameter's int)")  # fmt: skip
         default = given if given is not None else (from_ns if from_ns is not None else -1)
         robot = self._declare("robot_id", default, "This robot's id (default: from /robot_<i>).")
         if robot < 0:
@@ -188,9 +192,14 @@ def parse_ids(text: str) -> list[int]:
     for part in text.split(","):
         low, _, high = part.partition("-")
         try:
-            ids.extend(range(int(low), int(high or low) + 1))
+            first, last = int(low), int(high or low)
         except ValueError:
             raise ValueError(f"robot ids: {text!r} is not like 3, 0-15 or 0,2,5-7") from None
+        if last < first:  # issue 25: "3-1" gave "min() arg is an empty sequence"
+            raise ValueError(
+                f"robot ids: {part!r} in {text!r} runs backwards (write {last}-{first})"
+            )
+        ids.extend(range(first, last + 1))
     if len(set(ids)) != len(ids) or min(ids) < 0:
         raise ValueError(f"robot ids: {text!r} repeats an id or has a negative one")
     return ids
@@ -211,7 +220,10 @@ def _options(own: list[str]) -> Any:
         "--no-batch", action="store_true",
         help="hosted robots think one by one (default: one batched brain, {robot} = first-last)",
     )  # fmt: skip
-    return parser, parser.parse_args(own)
+    options = parser.parse_args(own)
+    if options.robot_id is not None and options.robot_id < 0:  # issue 25: it was a traceback
+        parser.error(f"--robot-id {options.robot_id}: a robot id is 0 or more")
+    return parser, options
 
 
 def _settings_for(settings: ControllerNodeConfig, options: Any, robot: int):
@@ -259,8 +271,8 @@ def main(args: list[str] | None = None) -> None:
     executor = runtime.make_executor()
     try:
         nodes = build(options)
-    except (ConfigError, ValueError, OSError) as error:
-        log.error("%s", error)
+    except (ConfigError, ValueError, OSError, NameValidationException) as error:
+        log.error("%s", " ".join(str(error).split()))  # rclpy's name errors span lines
         runtime.finish(executor, 2)
         raise SystemExit(2) from None
     for node in nodes:

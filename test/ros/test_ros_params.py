@@ -103,6 +103,11 @@ CASES = [
     (None, ["--out", "/proc/none/run"], "--out /proc/none/run: cannot create it"),
     (None, ["--startup-timeout", "-1", "--out", "OUT"], "--startup-timeout -1.0: must be"),
     (None, ["--arena", "nosuch", "--out", "OUT"], "--arena nosuch: "),
+    # issue 25: these three were tracebacks
+    (CONTROLLER, ["--robots", "3-1"], "'3-1' in '3-1' runs backwards (write 1-3)"),
+    (CONTROLLER, ["--robot-id", "-1"], "--robot-id -1: a robot id is 0 or more"),
+    (CONTROLLER, ["--ros-args", "-r", "__ns:=/robot_12345678901234567890"],
+     "robot ids are below 2^31"),
 ]  # fmt: skip
 
 
