@@ -210,8 +210,9 @@ def default_config_path() -> Path:
     return packaged_config("world.yaml")
 
 
-def _check_geometry(config: WorldConfig, source: str) -> None:
-    # Geometry that validates field by field can still be impossible together.
+def check_geometry(config: WorldConfig, source: str) -> None:
+    """ConfigError for geometry that validates field by field but is impossible together
+    (a base outside the arena, a robot or puck wider than it), naming `source`."""
     side = config.arena.side
     where = f"{source}: arenas.{config.name}"
     for i, base in enumerate(config.arena.bases):
@@ -240,7 +241,7 @@ def load_world_config(
     data = whole.world.model_dump()
     data.update(name=arena, arena=whole.arenas[arena].model_dump())
     config = from_mapping(WorldConfig, data, str(path))
-    _check_geometry(config, str(path))
+    check_geometry(config, str(path))
     return config
 
 
@@ -265,5 +266,5 @@ def with_world_overrides(
     if not overrides:
         return config
     config = with_overrides(config, overrides, source, "world.")
-    _check_geometry(config, source)
+    check_geometry(config, source)
     return config

@@ -33,7 +33,7 @@ from std_msgs.msg import String
 from swarm_msgs.msg import RobotCommand, RobotObservation, WorldEvents
 from visualization_msgs.msg import MarkerArray
 
-from sim_world.config import WorldConfig, load_world_config
+from sim_world.config import WorldConfig, check_geometry, load_world_config
 from sim_world.placement import PlacementError
 from sim_world.ros.conversions import (
     CommandLimits,
@@ -72,6 +72,8 @@ class ArenaNode(Node):
         # Parameters first: the values given with -p or --params-file override
         # the YAML files' (and the command line's, for robots and seed).
         self.config = params.configure(self, config, "world.")
+        # as a file or a launcher flag is (issue 25: a base at (99, 99) passed here)
+        check_geometry(self.config, "ROS parameters")
         self.settings = params.configure(self, settings, "arena.")
         self.robots = params.scalar(self, "robots", robots, "Robots in the world, ids 0..N-1.", 1)
         self.seed = params.scalar(self, "seed", seed, "Root seed of the run.", 0)

@@ -108,6 +108,8 @@ CASES = [
     (CONTROLLER, ["--robot-id", "-1"], "--robot-id -1: a robot id is 0 or more"),
     (CONTROLLER, ["--ros-args", "-r", "__ns:=/robot_12345678901234567890"],
      "robot ids are below 2^31"),
+    (ARENA, ["--ros-args", "-p", 'world.arena.bases:="[{centre: [99, 99], radius: 0.15}]"'],
+     "arenas.arena1.bases.0.centre: (99.0, 99.0) is outside the arena"),
 ]  # fmt: skip
 
 
