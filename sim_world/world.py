@@ -44,6 +44,7 @@ from sim_world.kernels import (
     puck_reach,
     sincos,
 )
+from sim_world.one_world import OneWorld
 from sim_world.physics import SPARE_ROWS, ArenaSpace
 from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
 from sim_world.sensing import SensorModel, wrap_angle
@@ -393,7 +394,7 @@ class WorldBatch:
         )
 
 
-class World:
+class World(OneWorld):
     """One foraging world of `robots` robots: a `WorldBatch` of one world.
 
     `reset(seed=s)` gives exactly the run of world w in a batch reset with
@@ -403,50 +404,3 @@ class World:
     def __init__(self, config: WorldConfig, robots: int) -> None:
         self._batch = WorldBatch(config, robots, 1)
         self.config, self.robots = config, robots
-
-    @property
-    def tick(self) -> int:
-        """Ticks since reset (-1 before the first reset)."""
-        return self._batch.tick
-
-    @property
-    def pose(self) -> np.ndarray:
-        """(robots, 3) x, y (m), theta (rad, in (-pi, pi]) (a copy)."""
-        return self._batch.pose
-
-    @property
-    def carrying(self) -> np.ndarray:
-        """(robots,) bool: the robot carries a puck (a copy)."""
-        return self._batch.carrying
-
-    @property
-    def pucks(self) -> np.ndarray:
-        """(pucks.count, 2) centres of the pucks on the floor, m (a copy)."""
-        return self._batch.pucks[0]
-
-    @property
-    def delivered(self) -> np.ndarray:
-        """(bases,) pucks delivered to each base since reset."""
-        return self._batch.delivered[0]
-
-    @property
-    def led(self) -> np.ndarray:
-        """(robots,) uint8 LED states from the last command."""
-        return self._batch.led
-
-    def reset(
-        self, *, seed: int, options: Mapping[str, Any] | None = None
-    ) -> tuple[Observation, dict[str, Any]]:
-        """Start afresh from root seed `seed`; returns the tick-0 observation and info.
-
-        `options` as in `WorldBatch.reset`, with ``"pucks"`` shaped (pucks.count, 2).
-        """
-        options = dict(options or {})
-        if options.get("pucks") is not None:
-            options["pucks"] = np.asarray(options["pucks"], dtype=float)[None]
-        observation, info = self._batch.reset(seeds=[seed], options=options)
-        return observation, {"seed": info["seeds"][0]}
-
-    def step(self, commands: Command) -> tuple[Observation, Events]:
-        """Advance one tick (order: module docstring); arrays are (robots, ...)."""
-        return self._batch.step(commands)

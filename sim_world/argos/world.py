@@ -40,6 +40,7 @@ from sim_world.argos import native
 from sim_world.argos.engine import LocalBusyError, LocalEngine, State, WorkerEngine
 from sim_world.argos.experiment import check_supported, experiment_xml, unit
 from sim_world.config import WorldConfig
+from sim_world.one_world import OneWorld
 from sim_world.placement import check_fits, free_puck_spot, start_poses
 from swarm_contracts.seeding import world_rng
 from swarm_contracts.types import (
@@ -327,7 +328,7 @@ class ArgosWorldBatch:
         )
 
 
-class ArgosWorld:
+class ArgosWorld(OneWorld):
     """One ARGoS foraging world of `robots` robots: an `ArgosWorldBatch` of one world.
 
     It runs in this process when this process's ARGoS is free (or runs the same
@@ -337,57 +338,6 @@ class ArgosWorld:
     def __init__(self, config: WorldConfig, robots: int, *, local: bool | None = None) -> None:
         self._batch = ArgosWorldBatch(config, robots, 1, local=local)
         self.config, self.robots = config, robots
-
-    @property
-    def tick(self) -> int:
-        """Ticks since reset (-1 before the first reset)."""
-        return self._batch.tick
-
-    @property
-    def pose(self) -> np.ndarray:
-        """(robots, 3) x, y (m), theta (rad, in (-pi, pi]) (a copy)."""
-        return self._batch.pose
-
-    @property
-    def carrying(self) -> np.ndarray:
-        """(robots,) bool: the robot carries a puck (a copy)."""
-        return self._batch.carrying
-
-    @property
-    def pucks(self) -> np.ndarray:
-        """(pucks.count, 2) centres of the pucks on the floor, m (a copy)."""
-        return self._batch.pucks[0]
-
-    @property
-    def delivered(self) -> np.ndarray:
-        """(bases,) pucks delivered to each base since reset."""
-        return self._batch.delivered[0]
-
-    @property
-    def led(self) -> np.ndarray:
-        """(robots,) uint8 LED states from the last command."""
-        return self._batch.led
-
-    def reset(
-        self, *, seed: int, options: Mapping[str, Any] | None = None
-    ) -> tuple[Observation, dict[str, Any]]:
-        """Start afresh from root seed `seed`; returns the tick-0 observation and info.
-
-        `options` as in `ArgosWorldBatch.reset`, with ``"pucks"`` shaped (pucks.count, 2).
-        """
-        options = dict(options or {})
-        if options.get("pucks") is not None:
-            options["pucks"] = np.asarray(options["pucks"], dtype=float)[None]
-        observation, info = self._batch.reset(seeds=[seed], options=options)
-        return observation, {"seed": info["seeds"][0]}
-
-    def step(self, commands: Command) -> tuple[Observation, Events]:
-        """Advance one tick (order: `sim_world.argos.world`); arrays are (robots, ...)."""
-        return self._batch.step(commands)
-
-    def observe(self) -> Observation:
-        """The observation of the current state."""
-        return self._batch.observe()
 
     def close(self) -> None:
         """Stop the worker process, if the world runs in one."""
