@@ -9,6 +9,7 @@ error, never an endless loop.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -23,6 +24,7 @@ __all__ = [
     "free_spot_among",
     "lattice_positions",
     "lattice_sites",
+    "reset_option",
     "start_poses",
 ]
 
@@ -146,3 +148,23 @@ def free_spot_among(
         f"no free spot for a puck in arena {config.name} after "
         f"{config.pucks.spawn_attempts} random draws; use fewer pucks or robots"
     )
+
+
+def reset_option(
+    config: WorldConfig, value: Any, shape: tuple[int, ...], name: str
+) -> np.ndarray | None:
+    """A scripted reset's ``poses`` or ``pucks`` (`name`) as a float array of `shape`,
+    checked (finite, every body inside the arena); None when not given."""
+    if value is None:
+        return None
+    array = np.array(value, dtype=float)
+    if array.shape != shape:
+        raise ValueError(f"reset option {name} must have shape {shape}, got {array.shape}")
+    if not np.isfinite(array).all():
+        raise ValueError(f"reset option {name} has non-finite values")
+    side = config.arena.side
+    margin = config.body_radius if name == "poses" else config.pucks.radius
+    xy = array[..., :2]
+    if (xy < margin).any() or (xy > side - margin).any():
+        raise ValueError(f"reset option {name}: a body would stick out of the arena")
+    return array

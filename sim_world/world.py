@@ -46,7 +46,13 @@ from sim_world.kernels import (
 )
 from sim_world.one_world import OneWorld
 from sim_world.physics import SPARE_ROWS, ArenaSpace
-from sim_world.placement import check_fits, free_puck_spot, free_spot_among, start_poses
+from sim_world.placement import (
+    check_fits,
+    free_puck_spot,
+    free_spot_among,
+    reset_option,
+    start_poses,
+)
 from sim_world.sensing import SensorModel, wrap_angle
 from swarm_contracts.seeding import world_rng
 from swarm_contracts.types import Command, Event, Events, Observation
@@ -229,19 +235,7 @@ class WorldBatch:
         return self._observe()
 
     def _given(self, value: Any, shape: tuple[int, ...], name: str) -> np.ndarray | None:
-        if value is None:
-            return None
-        array = np.array(value, dtype=float)
-        if array.shape != shape:
-            raise ValueError(f"reset option {name} must have shape {shape}, got {array.shape}")
-        if not np.isfinite(array).all():
-            raise ValueError(f"reset option {name} has non-finite values")
-        side = self.config.arena.side
-        margin = self.config.body_radius if name == "poses" else self.config.pucks.radius
-        xy = array[..., :2]
-        if (xy < margin).any() or (xy > side - margin).any():
-            raise ValueError(f"reset option {name}: a body would stick out of the arena")
-        return array
+        return reset_option(self.config, value, shape, name)
 
     def step(self, commands: Command) -> tuple[Observation, Events]:
         """Advance every world one tick (order: module docstring); see `Command`."""

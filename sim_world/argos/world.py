@@ -41,7 +41,7 @@ from sim_world.argos.engine import LocalBusyError, LocalEngine, State, WorkerEng
 from sim_world.argos.experiment import check_supported, experiment_xml, unit
 from sim_world.config import WorldConfig
 from sim_world.one_world import OneWorld
-from sim_world.placement import check_fits, free_puck_spot, start_poses
+from sim_world.placement import check_fits, free_puck_spot, reset_option, start_poses
 from swarm_contracts.seeding import world_rng
 from swarm_contracts.types import (
     KIND_NONE,
@@ -191,19 +191,7 @@ class ArgosWorldBatch:
         return observation, {"seeds": seeds}
 
     def _given(self, value: Any, shape: tuple[int, ...], name: str) -> np.ndarray | None:
-        if value is None:
-            return None
-        array = np.array(value, dtype=float)
-        if array.shape != shape:
-            raise ValueError(f"reset option {name} must have shape {shape}, got {array.shape}")
-        if not np.isfinite(array).all():
-            raise ValueError(f"reset option {name} has non-finite values")
-        side = self.config.arena.side
-        margin = self.config.body_radius if name == "poses" else self.config.pucks.radius
-        xy = array[..., :2]
-        if (xy < margin).any() or (xy > side - margin).any():
-            raise ValueError(f"reset option {name}: a body would stick out of the arena")
-        return array
+        return reset_option(self.config, value, shape, name)
 
     def step(self, commands: Command) -> tuple[Observation, Events]:
         """Advance every world one tick (order: module docstring); see `Command`."""
